@@ -1,1 +1,20 @@
-"""armbench.envs."""
+"""Gymnasium environments: ArmEnv, robot specs, tasks, scenarios and kinematics."""
+
+from armbench.envs.arm_env import ArmEnv
+from armbench.envs.robot_spec import Payload, RobotSpec
+from armbench.envs.robots import ROBOTS, get_robot
+from armbench.envs.scenarios import SCENARIOS, Scenario, get_scenario
+from armbench.envs.tasks import TASKS, make_task
+
+__all__ = [
+    "ArmEnv",
+    "Payload",
+    "RobotSpec",
+    "ROBOTS",
+    "get_robot",
+    "SCENARIOS",
+    "Scenario",
+    "get_scenario",
+    "TASKS",
+    "make_task",
+]

@@ -1,0 +1,256 @@
+"""One closed-loop episode: env + controller (+ MCAP log) -> metrics. Used by run, bench and replay."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import platform
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium
+import mujoco
+import numpy as np
+
+import armbench
+from armbench.benchmarks.metrics import episode_metrics
+from armbench.controllers import RobotModel, make_controller
+from armbench.envs.arm_env import ArmEnv
+from armbench.envs.plant import model_to_bytes
+
+# Stream of the seed that perturbs the controller's model, kept apart from the env's own stream.
+_MODEL_ERROR_STREAM = 1
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything that defines an episode; JSON-serialisable, attached to every log.
+
+    Attributes:
+        robot, controller, task, scenario: registry names.
+        seed: seeds the env (initial perturbation, sensor noise) and the model perturbation.
+        gains: the user's gain overrides (the robot's defaults fill the rest).
+        task_params: the user's task parameter overrides.
+        duration, timestep, control_period: s; None takes the task's, the MJCF's and the robot's default.
+        initial_noise: half-width of the uniform start perturbation, joint units.
+    """
+
+    robot: str
+    controller: str
+    task: str = "step"
+    scenario: str = "nominal"
+    seed: int = 0
+    gains: Mapping[str, Any] = field(default_factory=dict)
+    task_params: Mapping[str, Any] = field(default_factory=dict)
+    duration: float | None = None
+    timestep: float | None = None
+    control_period: float | None = None
+    initial_noise: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """Returns the configuration as plain JSON-compatible data."""
+        return json.loads(json.dumps(dataclasses.asdict(self), default=_to_json))
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> RunConfig:
+        """Returns the configuration stored by ``to_dict``.
+
+        Raises:
+            ValueError: for unknown keys (the message lists the valid ones) or missing required ones.
+        """
+        valid = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(values) - set(valid))
+        if unknown:
+            raise ValueError(f"unknown run configuration key(s) {unknown}; valid keys: {valid}")
+        missing = [key for key in ("robot", "controller") if key not in values]
+        if missing:
+            raise ValueError(f"run configuration lacks {missing}")
+        return cls(**values)
+
+    @property
+    def config_id(self) -> str:
+        """Returns a short hash that identifies this configuration (used to skip finished episodes)."""
+        canonical = json.dumps(self.to_dict(), sort_keys=True)
+        return hashlib.sha1(canonical.encode()).hexdigest()[:12]
+
+
+def _to_json(value: Any) -> Any:
+    """Converts numpy values for json.dumps."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"cannot store {value!r} in a run configuration")
+
+
+@dataclass
+class History:
+    """The sampled episode, one row per control instant (before the step); see ``metrics``."""
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    q_ref: np.ndarray
+    qd_ref: np.ndarray
+    qdd_ref: np.ndarray
+    tau: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+    act_time: np.ndarray
+
+    @classmethod
+    def empty(cls, n_steps: int, n: int, nq: int, nv: int) -> History:
+        """Returns a history with room for n_steps samples."""
+        joint = lambda: np.zeros((n_steps, n))  # noqa: E731
+        return cls(
+            np.zeros(n_steps), joint(), joint(), joint(), joint(), joint(), joint(),
+            np.zeros((n_steps, nq)), np.zeros((n_steps, nv)), np.zeros(n_steps),
+        )  # fmt: skip
+
+    def truncated(self, n: int) -> History:
+        """Returns the first n samples."""
+        return History(**{f.name: getattr(self, f.name)[:n] for f in dataclasses.fields(self)})
+
+
+@dataclass
+class EpisodeResult:
+    """What an episode produced."""
+
+    config: RunConfig
+    metrics: dict[str, float]
+    diverged: bool
+    reason: str
+    steps: int
+    history: History
+
+
+def versions() -> dict[str, str]:
+    """Returns the versions that determine a run's numbers."""
+    return {
+        "armbench": armbench.__version__,
+        "mujoco": mujoco.__version__,
+        "gymnasium": gymnasium.__version__,
+        "numpy": np.__version__,
+        "python": platform.python_version(),
+    }
+
+
+def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None) -> ArmEnv:
+    """Returns the env of an episode."""
+    return ArmEnv(
+        config.robot,
+        task=config.task,
+        scenario=config.scenario,
+        task_params=dict(config.task_params),
+        duration=config.duration,
+        timestep=config.timestep,
+        control_period=config.control_period,
+        initial_noise=config.initial_noise,
+        plant_model=plant_model,
+    )
+
+
+def controller_model_for(env: ArmEnv, config: RunConfig) -> RobotModel:
+    """Returns the controller's belief: the nominal robot, perturbed when the scenario says so."""
+    error = env.scenario.model_error
+    if not error:
+        return RobotModel(env.nominal_model, env.joint_names)
+    rng = np.random.default_rng([config.seed, _MODEL_ERROR_STREAM])
+    return RobotModel.perturbed(env.nominal_model, env.joint_names, error, rng)
+
+
+def run_episode(
+    config: RunConfig,
+    log_path: str | Path | None = None,
+    plant_model: mujoco.MjModel | None = None,
+    controller_model: RobotModel | None = None,
+) -> EpisodeResult:
+    """Runs one episode and returns its metrics and history; optionally logs it to MCAP.
+
+    A diverging plant or a controller that returns a non-finite torque ends the episode early with
+    ``diverged=True`` and the reason; it never raises. A log is closed (and readable) whatever happens.
+
+    Args:
+        config: the episode.
+        log_path: where to write the MCAP log (None: no log).
+        plant_model, controller_model: replay these exact models instead of building them (``--verify``).
+    """
+    env = make_env(config, plant_model)
+    model = controller_model if controller_model is not None else controller_model_for(env, config)
+    controller = make_controller(config.controller, env, config.gains, model=model)
+    obs, info = env.reset(seed=config.seed)
+    data = env.data
+    history = History.empty(env.n_steps, env.n_joints, env.model.nq, env.model.nv)
+    recorder = _open_recorder(log_path, env, config, controller, model) if log_path else None
+    diverged, reason, steps = False, "", 0
+    try:
+        for k in range(env.n_steps):
+            start = time.perf_counter()
+            tau = np.asarray(controller.act(obs), dtype=float)
+            history.act_time[k] = time.perf_counter() - start
+            if tau.shape != (env.n_joints,) or not np.isfinite(tau).all():
+                diverged, reason = True, f"controller returned {tau.tolist()} at t = {data.time:.6g} s"
+                break
+            applied = env.clip_action(tau)
+            q, qd = env.true_state()
+            history.t[k] = data.time
+            history.q[k], history.qd[k], history.tau[k] = q, qd, applied
+            history.q_ref[k], history.qd_ref[k], history.qdd_ref[k] = obs["q_ref"], obs["qd_ref"], obs["qdd_ref"]
+            history.qpos[k], history.qvel[k] = data.qpos, data.qvel
+            if recorder is not None:
+                recorder.log_step(
+                    data, q=q, qd=qd, tau=applied, q_ref=obs["q_ref"], qd_ref=obs["qd_ref"],
+                    qdd_ref=obs["qdd_ref"], signals={"act_time": history.act_time[k], **controller.signals()},
+                    plant={"end_effector_position": info["end_effector_position"],
+                           "clipped": float(np.count_nonzero(applied != tau))},
+                )  # fmt: skip
+            steps = k + 1
+            obs, _, terminated, _, info = env.step(tau)
+            if terminated:
+                diverged, reason = True, f"simulation diverged at t = {data.time:.6g} s"
+                break
+    except BaseException as error:
+        if recorder is not None:
+            recorder.close(status="interrupted", error=f"{type(error).__name__}: {error}")
+        raise
+    history = history.truncated(steps)
+    metrics = episode_metrics(
+        history.t, history.q, history.qd, history.q_ref, history.tau,
+        env.torque_limit, history.act_time, env.control_period,
+    )  # fmt: skip
+    if recorder is not None:
+        recorder.close(summary={"metrics": metrics, "diverged": diverged, "reason": reason, "steps": steps})
+    env.close()
+    return EpisodeResult(config, metrics, diverged, reason, steps, history)
+
+
+def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, model: RobotModel):
+    """Returns a Recorder for the episode, with the models and the configuration attached."""
+    from armbench.record import Recorder
+
+    gains = {key: _to_json(value) if isinstance(value, np.ndarray) else value
+             for key, value in dataclasses.asdict(controller).items()}  # fmt: skip
+    metadata = {
+        **versions(),
+        "robot": config.robot,
+        "controller": config.controller,
+        "gains": gains,
+        "task": config.task,
+        "task_params": dict(config.task_params),
+        "scenario": config.scenario,
+        "seed": config.seed,
+        "timestep": env.model.opt.timestep,
+        "control_period": env.control_period,
+        "duration": env.duration,
+        "joints": list(env.joint_names),
+        "joint_units": list(env.joint_units),
+        "camera": env.robot.camera,
+    }
+    recorder = Recorder(log_path, env.model, model_xml=env.plant_xml, config=config.to_dict(), metadata=metadata)
+    recorder.add_attachment("model.mjb", "application/x-mujoco-mjb", model_to_bytes(env.model))
+    recorder.add_attachment("controller_model.mjb", "application/x-mujoco-mjb", model_to_bytes(model.model))
+    return recorder

@@ -1,0 +1,195 @@
+"""Benchmark suites: a TOML file that names robots x controllers x tasks x scenarios x seeds.
+
+```toml
+name = "default"
+description = "..."
+robots = "all"            # or a list of robot names
+tasks = "all"             # "all" = every task the robot supports
+scenarios = ["nominal"]
+seeds = [0]
+controllers = "all"       # or a list of tables:
+
+[[controllers]]
+name = "pd_gravity"       # a registered controller
+label = "PD+g (stiff)"    # optional display name (default: the name)
+description = "..."       # optional one line (default: the controller's)
+[controllers.gains.planar_2r]   # optional per-robot gain overrides
+kp = [100.0, 20.0]
+
+[task_params.circle]      # optional per-task parameter overrides, for every robot
+radius = 0.05
+```
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from armbench.benchmarks.episode import RunConfig
+from armbench.controllers import controller_names, get_controller_class
+from armbench.envs.robots import ROBOTS, get_robot
+from armbench.envs.scenarios import get_scenario
+from armbench.envs.tasks import TASKS, CartesianPath
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+SUITES_DIR = Path(__file__).resolve().parent / "suites"
+_SUITE_KEYS = {"name", "description", "robots", "tasks", "scenarios", "seeds", "controllers", "task_params",
+               "duration"}  # fmt: skip
+_CONTROLLER_KEYS = {"name", "label", "description", "gains"}
+
+
+@dataclass(frozen=True)
+class ControllerEntry:
+    """A controller in a suite: the law, its display metadata and per-robot gain overrides."""
+
+    name: str
+    label: str
+    description: str
+    gains: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One episode of a suite: its configuration and the label of its controller entry."""
+
+    config: RunConfig
+    label: str
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A parsed suite file."""
+
+    name: str
+    description: str
+    robots: tuple[str, ...]
+    tasks: tuple[str, ...] | None  # None: every task each robot supports
+    scenarios: tuple[str, ...]
+    seeds: tuple[int, ...]
+    controllers: tuple[ControllerEntry, ...]
+    task_params: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    duration: float | None = None
+
+    def episodes(self) -> list[Episode]:
+        """Returns every episode of the cross product, in a stable order."""
+        episodes = []
+        for robot in self.robots:
+            for task in self.tasks or supported_tasks(robot):
+                for scenario in self.scenarios:
+                    for entry in self.controllers:
+                        for seed in self.seeds:
+                            config = RunConfig(
+                                robot=robot,
+                                controller=entry.name,
+                                task=task,
+                                scenario=scenario,
+                                seed=seed,
+                                gains=dict(entry.gains.get(robot, {})),
+                                task_params=dict(self.task_params.get(task, {})),
+                                duration=self.duration,
+                            )
+                            episodes.append(Episode(config, entry.label))
+        return episodes
+
+
+def supported_tasks(robot: str) -> list[str]:
+    """Returns the tasks a robot can run (Cartesian paths need a task space)."""
+    spec = get_robot(robot)
+    return [name for name, cls in TASKS.items() if spec.task_space is not None or not issubclass(cls, CartesianPath)]
+
+
+def suite_names() -> list[str]:
+    """Returns the names of the suites shipped with armbench."""
+    return sorted(path.stem for path in SUITES_DIR.glob("*.toml"))
+
+
+def load_suite(name_or_path: str) -> Suite:
+    """Returns a shipped suite by name, or a suite file by path.
+
+    Raises:
+        ValueError: for an unknown suite, a malformed file, or unknown names inside it; the message
+            says which value is wrong and lists the valid choices.
+    """
+    path = Path(name_or_path)
+    if not path.suffix:
+        path = SUITES_DIR / f"{name_or_path}.toml"
+        if not path.exists():
+            raise ValueError(f"unknown suite {name_or_path!r}; shipped suites: {', '.join(suite_names())}")
+    if not path.exists():
+        raise ValueError(f"suite file {str(path)!r} does not exist")
+    try:
+        raw = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as error:
+        raise ValueError(f"suite file {str(path)!r} is not valid TOML: {error}") from error
+    return parse_suite(raw, default_name=path.stem)
+
+
+def _names(raw: Any, key: str, valid: list[str]) -> tuple[str, ...]:
+    """Returns the list under ``key``, "all" expanded, each name checked against ``valid``."""
+    if raw == "all":
+        return tuple(valid)
+    if isinstance(raw, str) or not isinstance(raw, list):
+        raise ValueError(f"suite key {key!r} must be \"all\" or a list, got {raw!r}")
+    unknown = [name for name in raw if name not in valid]
+    if unknown:
+        raise ValueError(f"unknown {key} {unknown} in suite; valid {key}: {', '.join(valid)}")
+    return tuple(raw)
+
+
+def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
+    """Returns the suite described by a parsed TOML table (see the module docstring)."""
+    unknown = sorted(set(raw) - _SUITE_KEYS)
+    if unknown:
+        raise ValueError(f"unknown suite key(s) {unknown}; valid keys: {sorted(_SUITE_KEYS)}")
+    robots = _names(raw.get("robots", "all"), "robots", list(ROBOTS))
+    tasks = None if raw.get("tasks", "all") == "all" else _names(raw["tasks"], "tasks", list(TASKS))
+    scenarios = tuple(raw.get("scenarios", ["nominal"]))
+    for scenario in scenarios:
+        get_scenario(scenario)
+    seeds = tuple(int(seed) for seed in raw.get("seeds", [0]))
+    return Suite(
+        name=str(raw.get("name", default_name)),
+        description=str(raw.get("description", "")),
+        robots=robots,
+        tasks=tasks,
+        scenarios=scenarios,
+        seeds=seeds,
+        controllers=_controller_entries(raw.get("controllers", "all")),
+        task_params=dict(raw.get("task_params", {})),
+        duration=raw.get("duration"),
+    )
+
+
+def _controller_entries(raw: Any) -> tuple[ControllerEntry, ...]:
+    """Returns the controller entries of a suite ("all" = every registered controller, default gains)."""
+    if raw == "all":
+        raw = [{"name": name} for name in controller_names()]
+    if not isinstance(raw, list):
+        raise ValueError(f"suite key 'controllers' must be \"all\" or a list of tables, got {raw!r}")
+    entries = []
+    for table in raw:
+        unknown = sorted(set(table) - _CONTROLLER_KEYS)
+        if unknown:
+            raise ValueError(f"unknown controller entry key(s) {unknown}; valid keys: {sorted(_CONTROLLER_KEYS)}")
+        cls = get_controller_class(table["name"])
+        gains = table.get("gains", {})
+        bad_robots = sorted(set(gains) - set(ROBOTS))
+        if bad_robots:
+            raise ValueError(f"gains for unknown robot(s) {bad_robots}; valid robots: {', '.join(ROBOTS)}")
+        entries.append(
+            ControllerEntry(
+                name=table["name"],
+                label=table.get("label", table["name"]),
+                description=table.get("description", cls.description),
+                gains=gains,
+            )
+        )
+    return tuple(entries)

@@ -1,0 +1,224 @@
+"""The ``armbench`` command: list | run | bench | replay | overhead."""
+
+from __future__ import annotations
+
+import os
+
+# Offscreen rendering (replay --video) needs a GL backend before mujoco is imported; without a display
+# EGL is the one that works on servers and CI. A user's own MUJOCO_GL choice wins.
+if not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "egl")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import signal  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
+
+
+def _key_values(pairs: list[str], what: str) -> dict[str, Any]:
+    """Parses ``key=value`` options; a value is a number, a comma-separated list of numbers, or text."""
+    result: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, text = pair.partition("=")
+        if not sep or not key:
+            raise ValueError(f"{what} {pair!r} must look like key=value (e.g. kp=100 or kp=100,20)")
+        result[key] = _parse_value(text)
+    return result
+
+
+def _parse_value(text: str) -> Any:
+    """Returns a float, a list of floats, or the text itself."""
+    parts = text.split(",")
+    try:
+        numbers = [float(part) for part in parts]
+    except ValueError:
+        return text
+    return numbers[0] if len(numbers) == 1 else numbers
+
+
+def _command_list(args: argparse.Namespace) -> int:
+    """Prints the robots, controllers, tasks, scenarios and suites."""
+    from armbench.benchmarks.suite import suite_names, supported_tasks
+    from armbench.controllers import controller_names, gain_names, get_controller_class
+    from armbench.envs.robots import ROBOTS
+    from armbench.envs.scenarios import SCENARIOS
+    from armbench.envs.tasks import TASKS, task_parameters
+
+    print("robots:")
+    for spec in ROBOTS.values():
+        print(f"  {spec.name:<16} {spec.env_id:<28} {spec.description}")
+        print(f"  {'':<16} joints: {', '.join(spec.joints)}; tasks: {', '.join(supported_tasks(spec.name))}")
+    print("controllers:")
+    for name in controller_names():
+        cls = get_controller_class(name)
+        print(f"  {name:<16} {cls.description} (gains: {', '.join(gain_names(cls)) or 'none'})")
+    print("tasks:")
+    for name, cls in TASKS.items():
+        print(f"  {name:<16} {cls.description} (parameters: {', '.join(task_parameters(cls))})")
+    print("scenarios:")
+    for scenario in SCENARIOS.values():
+        print(f"  {scenario.name:<16} {scenario.description}")
+    print("suites:")
+    for name in suite_names():
+        print(f"  {name}")
+    return 0
+
+
+def _command_run(args: argparse.Namespace) -> int:
+    """Runs one episode, optionally logging it, and prints its metrics."""
+    from armbench.benchmarks.episode import RunConfig, run_episode
+
+    config = RunConfig(
+        robot=args.robot,
+        controller=args.controller,
+        task=args.task,
+        scenario=args.scenario,
+        seed=args.seed,
+        gains=_key_values(args.gain, "--gain"),
+        task_params=_key_values(args.task_param, "--task-param"),
+        duration=args.duration,
+        timestep=args.timestep,
+        control_period=args.control_period,
+        initial_noise=args.initial_noise,
+    )
+    result = run_episode(config, log_path=args.output)
+    if args.json:
+        print(json.dumps({"config": config.to_dict(), "metrics": result.metrics, "diverged": result.diverged,
+                          "reason": result.reason, "steps": result.steps, "log": args.output}))  # fmt: skip
+        return 0
+    print(f"{config.robot} / {config.controller} / {config.task} / {config.scenario} / seed {config.seed}: "
+          f"{result.steps} steps" + (f", DIVERGED: {result.reason}" if result.diverged else ""))  # fmt: skip
+    for key, value in result.metrics.items():
+        print(f"  {key:<18} {value:.6g}")
+    if args.output:
+        print(f"log written to {args.output}")
+    return 0
+
+
+def _command_bench(args: argparse.Namespace) -> int:
+    """Runs a suite, then writes its markdown report and plots."""
+    from armbench.benchmarks.report import write_markdown, write_plots
+    from armbench.benchmarks.runner import read_rows, run_suite
+    from armbench.benchmarks.suite import load_suite
+
+    suite = load_suite(args.suite)
+    output = Path(args.output)
+    csv_path = run_suite(suite, output, jobs=args.jobs, log_dir=Path(args.logs) if args.logs else None,
+                         progress=not args.no_progress)  # fmt: skip
+    rows = [row for row in read_rows(csv_path) if row["config_id"] in {e.config.config_id for e in suite.episodes()}]
+    report = write_markdown(rows, suite, output / f"{suite.name}.md")
+    plots = write_plots(rows, suite, output)
+    failed = [row for row in rows if row.get("error")]
+    diverged = [row for row in rows if row.get("diverged") == "True"]
+    print(f"{len(rows)} episodes ({len(diverged)} diverged, {len(failed)} failed): {csv_path}, {report}")
+    for path in plots:
+        print(f"plot: {path}")
+    for row in failed:
+        print(f"FAILED {row['robot']} {row['controller']} {row['task']} {row['scenario']} seed {row['seed']}: "
+              f"{row['error']}", file=sys.stderr)  # fmt: skip
+    return 1 if failed else 0
+
+
+def _command_replay(args: argparse.Namespace) -> int:
+    """Prints a log's summary; optionally plots, renders or re-simulates it."""
+    from armbench.record import read_log
+    from armbench.record import replay
+
+    log = read_log(args.log)
+    print(replay.summary(log))
+    if args.plot:
+        print(f"plot written to {replay.plot(log, args.plot)}")
+    if args.video:
+        print(f"video written to {replay.video(log, args.video, fps=args.fps)}")
+    if args.verify:
+        result = replay.verify(log)
+        print(f"verify: re-simulated {result.steps_simulated} steps against {result.steps_logged} logged")
+        for key, value in result.max_abs_difference.items():
+            print(f"  max |logged - simulated| {key:<5} {value:.3g}")
+        print("verify: identical" if result.identical else "verify: DIFFERENT")
+        return 0 if result.identical else 1
+    return 0
+
+
+def _command_overhead(args: argparse.Namespace) -> int:
+    """Measures the cost of a control step against a bare mj_step loop on the same model."""
+    from armbench.benchmarks.overhead import format_overhead, measure_overhead
+
+    print(format_overhead(measure_overhead(args.robots or None, steps=args.steps)))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Returns the argument parser of the ``armbench`` command."""
+    parser = argparse.ArgumentParser(prog="armbench", description="MuJoCo testbed for robot-arm control.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    listing = commands.add_parser("list", help="robots, controllers, tasks, scenarios and suites")
+    listing.set_defaults(handler=_command_list)
+
+    run = commands.add_parser("run", help="run one episode")
+    run.add_argument("robot", help="robot name (armbench list)")
+    run.add_argument("-c", "--controller", required=True, help="controller name")
+    run.add_argument("-t", "--task", default="step", help="task name (default: step)")
+    run.add_argument("-s", "--scenario", default="nominal", help="plant scenario (default: nominal)")
+    run.add_argument("-o", "--output", help="write the MCAP log here")
+    run.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
+                     help="override a gain; a comma list gives one value per joint (repeatable)")  # fmt: skip
+    run.add_argument("--task-param", action="append", default=[], metavar="NAME=VALUE",
+                     help="override a task parameter (repeatable)")  # fmt: skip
+    run.add_argument("--duration", type=float, help="episode length, s (default: the task's)")
+    run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--timestep", type=float, help="physics timestep, s (default: the model's)")
+    run.add_argument("--control-period", type=float, help="control period, s (default: the robot's)")
+    run.add_argument("--initial-noise", type=float, default=0.0, help="start perturbation half-width")
+    run.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    run.set_defaults(handler=_command_run)
+
+    bench = commands.add_parser("bench", help="run a benchmark suite and write its report")
+    bench.add_argument("--suite", default="default", help="a shipped suite name or a TOML file")
+    bench.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1, help="worker processes")
+    bench.add_argument("--output", default="results", help="results directory (default: results/)")
+    bench.add_argument("--logs", help="also write one MCAP log per episode into this directory")
+    bench.add_argument("--no-progress", action="store_true", help="no progress bar")
+    bench.set_defaults(handler=_command_bench)
+
+    replay = commands.add_parser("replay", help="summarise, plot, render or verify a run log")
+    replay.add_argument("log", help="an MCAP file written by armbench run")
+    replay.add_argument("--plot", metavar="FILE.png", help="plot q vs q_ref, error and torque per joint")
+    replay.add_argument("--video", metavar="FILE.mp4", help="render the run offscreen (.mp4 or .gif)")
+    replay.add_argument("--fps", type=int, default=30, help="video frame rate (default: 30)")
+    replay.add_argument("--verify", action="store_true", help="re-simulate and compare with the log")
+    replay.set_defaults(handler=_command_replay)
+
+    overhead = commands.add_parser("overhead", help="cost of env.step + controller.act vs bare mj_step")
+    overhead.add_argument("robots", nargs="*", help="robots to measure (default: all)")
+    overhead.add_argument("--steps", type=int, default=5000, help="control steps per measurement")
+    overhead.set_defaults(handler=_command_overhead)
+    return parser
+
+
+def _terminate(signum: int, frame: Any) -> None:
+    """Turns SIGTERM into SystemExit so open logs are closed on the way out."""
+    raise SystemExit(128 + signum)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Runs the command line; user errors print one line and return 2, never a traceback."""
+    from armbench.record import LogReadError
+
+    args = build_parser().parse_args(argv)
+    signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return args.handler(args)
+    except (ValueError, LogReadError, OSError) as error:
+        print(f"armbench: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("armbench: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

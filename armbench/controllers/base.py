@@ -1,0 +1,157 @@
+"""The Controller protocol, the registry of laws, and how a controller is made for a robot."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Mapping
+from importlib import metadata
+from typing import Any, ClassVar, Protocol, runtime_checkable
+
+import numpy as np
+
+from armbench.controllers.robot_model import RobotModel
+
+ENTRY_POINT_GROUP = "armbench.controllers"
+
+Observation = Mapping[str, np.ndarray]
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """A control law, called once per control period.
+
+    A controller is a dataclass whose fields are its gains. It holds only its own state (integrators,
+    estimates); the env applies saturation and noise, the recorder keeps the history.
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+
+    def reset(self, model: RobotModel, period: float) -> None:
+        """Starts an episode: the controller's belief about the robot and the control period, s."""
+
+    def act(self, obs: Observation) -> np.ndarray:
+        """Returns the joint torques, shape (n,), N m (N for prismatic joints), from the observation.
+
+        Args:
+            obs: ``q``, ``qd`` (measured) and ``q_ref``, ``qd_ref``, ``qdd_ref``, each shape (n,).
+        """
+
+    def signals(self) -> dict[str, float | np.ndarray]:
+        """Returns the internal quantities worth logging after the last ``act`` (fixed keys)."""
+
+
+_REGISTRY: dict[str, type] = {}
+
+
+def register_controller(name: str) -> Callable[[type], type]:
+    """Returns a class decorator that registers a controller under ``name`` (also set as ``cls.name``)."""
+
+    def decorator(cls: type) -> type:
+        if name in _REGISTRY and _REGISTRY[name] is not cls:
+            raise ValueError(f"a controller named {name!r} is already registered ({_REGISTRY[name]})")
+        cls.name = name
+        _REGISTRY[name] = cls
+        return cls
+
+    return decorator
+
+
+def _load_entry_points() -> None:
+    """Registers the controllers third-party packages declare in the ``armbench.controllers`` group.
+
+    Each entry point maps a name to a controller class: ``my_law = "my_package.laws:MyLaw"``.
+    """
+    for entry_point in metadata.entry_points(group=ENTRY_POINT_GROUP):
+        if entry_point.name in _REGISTRY:
+            continue
+        try:
+            cls = entry_point.load()
+        except Exception as error:  # a broken plug-in must say which one it is
+            raise RuntimeError(
+                f"cannot load controller {entry_point.name!r} from entry point {entry_point.value!r}: {error}"
+            ) from error
+        register_controller(entry_point.name)(cls)
+
+
+def controller_names() -> list[str]:
+    """Returns the names of all registered controllers, built-in and plug-in."""
+    _load_entry_points()
+    return list(_REGISTRY)
+
+
+def get_controller_class(name: str) -> type:
+    """Returns the controller class registered as ``name``.
+
+    Raises:
+        ValueError: for an unknown name; the message lists the valid ones.
+    """
+    if name not in _REGISTRY:
+        _load_entry_points()
+    if name not in _REGISTRY:
+        raise ValueError(f"unknown controller {name!r}; valid controllers: {', '.join(controller_names())}")
+    return _REGISTRY[name]
+
+
+def gain_names(cls: type) -> list[str]:
+    """Returns the names of a controller's gains (its dataclass fields)."""
+    return [field.name for field in dataclasses.fields(cls) if field.init]
+
+
+def resolve_gains(
+    cls: type, n_joints: int, defaults: Mapping[str, Any] | None, overrides: Mapping[str, Any] | None
+) -> dict[str, Any]:
+    """Returns the gains of a controller: robot defaults updated by the user's overrides.
+
+    A scalar gain given for a per-joint field is broadcast to all joints. Per-joint fields are those whose
+    default (or robot default) is a sequence, or whose name is listed in the class's ``per_joint`` tuple.
+
+    Raises:
+        ValueError: for an unknown gain name (the message lists the valid ones) or a wrong length.
+    """
+    valid = gain_names(cls)
+    merged = {**(defaults or {}), **(overrides or {})}
+    unknown = sorted(set(merged) - set(valid))
+    if unknown:
+        raise ValueError(f"unknown gain(s) {unknown} for controller {cls.name!r}; valid gains: {valid}")
+    per_joint = set(getattr(cls, "per_joint", ()))
+    gains: dict[str, Any] = {}
+    for key, value in merged.items():
+        array = np.asarray(value, dtype=float)
+        if key in per_joint:
+            if array.ndim == 0:
+                array = np.full(n_joints, float(array))
+            elif array.shape != (n_joints,):
+                raise ValueError(f"gain {key!r} of {cls.name!r} needs 1 or {n_joints} values, got {array.tolist()}")
+            gains[key] = array
+        else:
+            gains[key] = float(array) if array.ndim == 0 else array
+    return gains
+
+
+def make_controller(
+    name: str,
+    robot: Any,
+    gains: Mapping[str, Any] | None = None,
+    model: RobotModel | None = None,
+    period: float | None = None,
+) -> Any:
+    """Returns controller ``name`` with the robot's default gains (updated by ``gains``), reset and ready.
+
+    Args:
+        name: a registered controller name.
+        robot: an ``ArmEnv`` (or a Gymnasium wrapper of one); its robot spec supplies the default gains,
+            its nominal model the controller's belief, and its control period the sampling period.
+        gains: overrides, e.g. ``{"kp": 100.0}`` or ``{"kd": [5.0, 1.0]}``.
+        model: the controller's model of the robot; default: the env's nominal model (exact, no payload).
+        period: the control period, s; default: the env's.
+    """
+    env = getattr(robot, "unwrapped", robot)
+    cls = get_controller_class(name)
+    resolved = resolve_gains(cls, env.n_joints, env.robot.default_gains.get(name), gains)
+    controller = cls(**resolved)
+    controller.reset(
+        model if model is not None else RobotModel(env.nominal_model, env.joint_names),
+        period if period is not None else env.control_period,
+    )
+    return controller

@@ -1,0 +1,302 @@
+"""ArmEnv: one Gymnasium MuJoCo environment for every armbench robot."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import mujoco
+import numpy as np
+from gymnasium import spaces
+from gymnasium.envs.mujoco import MujocoEnv
+
+from armbench.envs.plant import build_plant_spec
+from armbench.envs.robot_spec import RobotSpec
+from armbench.envs.robots import get_robot
+from armbench.envs.scenarios import PRISMATIC_NOISE_RATIO, Scenario, get_scenario
+from armbench.envs.tasks import Reference, Task, make_task
+
+_DIVERGENCE_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+)
+
+
+def frame_skip_for(control_period: float, timestep: float) -> int:
+    """Returns the number of physics steps per control period.
+
+    Raises:
+        ValueError: when the control period is shorter than the timestep or not an integer multiple of it
+            (the message quotes both).
+    """
+    ratio = control_period / timestep
+    frame_skip = int(round(ratio))
+    if frame_skip < 1 or abs(ratio - frame_skip) > 1e-9 * max(1.0, ratio):
+        raise ValueError(
+            f"control_period ({control_period} s) must be a positive integer multiple of the physics "
+            f"timestep ({timestep} s)"
+        )
+    return frame_skip
+
+
+class ArmEnv(MujocoEnv):
+    """A torque-controlled arm following a reference trajectory.
+
+    ## Description
+    The plant is a validated MJCF model of one of armbench's robots (``armbench list`` shows them), driven
+    by torque (or force) motors in physical units. Each episode follows the reference of a *task* (set-point
+    step, quintic point-to-point, joint sinusoid, Cartesian circle or line) on a plant condition given by a
+    *scenario* (nominal, payload, sensor noise, ...). The env is the plant only: the controller is yours,
+    or one of ``armbench.controllers``.
+
+    ## Action Space
+    ``Box(low=-tau_max, high=tau_max, shape=(n,), float64)``: the generalized force on each controlled joint,
+    N m (N for a prismatic joint), in the order of ``RobotSpec.joints``; the bounds are the actuators' real
+    limits (``ctrlrange``). Out-of-range values are clipped and counted (``info["clipped"]``); a non-finite
+    value raises ``ValueError``. The action is held constant over the control period (zero-order hold).
+
+    ## Observation Space
+    ``Dict`` of float64 arrays of shape (n,), in joint units (rad, rad/s, rad/s^2; m for prismatic joints):
+    ``q`` and ``qd`` (measured: the scenario may add noise), ``q_ref``, ``qd_ref`` and ``qdd_ref`` (the task's
+    reference at the current time). Passive joints of closed chains are not observed.
+
+    ## Rewards
+    ``reward = -(w_tracking * |q_ref - q|^2 + w_effort * |tau / tau_max|^2)`` with the true q and the
+    applied (clipped) torque; defaults ``w_tracking = 1`` (1/rad^2) and ``w_effort = 1e-3``. Both terms are
+    in ``info`` as ``reward_tracking`` and ``reward_effort``.
+
+    ## Starting State
+    The task's start configuration (the robot's ``home`` keyframe) at rest, plus a uniform perturbation of
+    +-``initial_noise`` (joint units) drawn from the seeded ``np_random``.
+
+    ## Episode End
+    - Termination: the simulation diverged (non-finite state or a MuJoCo bad-qacc/qpos/qvel warning);
+      ``info["diverged"]`` is True.
+    - Truncation: ``duration`` seconds of simulated time have passed.
+
+    ## Arguments
+    | Parameter | Type | Default | Description |
+    |---|---|---|---|
+    | `robot` | str or RobotSpec | | robot name (`armbench list`) |
+    | `task` | str | `"step"` | `step`, `quintic`, `sinusoid`, `circle`, `line` |
+    | `scenario` | str or Scenario | `"nominal"` | plant condition |
+    | `task_params` | dict | `None` | overrides of the task's parameters |
+    | `duration` | float | `None` | episode length, s (None: the task's default) |
+    | `timestep` | float | `None` | physics timestep, s (None: the MJCF's) |
+    | `control_period` | float | `None` | s, a multiple of the timestep (None: the robot's default) |
+    | `initial_noise` | float | `0.0` | half-width of the uniform start perturbation, joint units |
+    | `reward_tracking_weight` | float | `1.0` | weight of the squared tracking error |
+    | `reward_effort_weight` | float | `0.001` | weight of the squared normalised torque |
+    | `plant_model` | MjModel | `None` | simulate this compiled model instead of building one (replay) |
+    | `render_mode` | str | `None` | `"rgb_array"`, `"depth_array"` or `"human"` |
+    | `width`, `height` | int | `640`, `480` | render size, pixels |
+
+    ``gymnasium.make("armbench/Planar2R-v0", task="circle", control_period=0.002)``
+
+    ## Version History
+    - v0: initial release.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array", "depth_array"]}
+
+    def __init__(
+        self,
+        robot: str | RobotSpec,
+        task: str = "step",
+        scenario: str | Scenario = "nominal",
+        task_params: Mapping[str, Any] | None = None,
+        duration: float | None = None,
+        timestep: float | None = None,
+        control_period: float | None = None,
+        initial_noise: float = 0.0,
+        reward_tracking_weight: float = 1.0,
+        reward_effort_weight: float = 1e-3,
+        plant_model: mujoco.MjModel | None = None,
+        render_mode: str | None = None,
+        width: int = 640,
+        height: int = 480,
+    ) -> None:
+        """Builds the plant, the task reference and the spaces; see the class docstring."""
+        self.robot = get_robot(robot) if isinstance(robot, str) else robot
+        self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
+        plant_spec = build_plant_spec(self.robot, self.scenario, timestep)
+        self._plant_model = plant_model if plant_model is not None else plant_spec.compile()
+        self.plant_xml = plant_spec.to_xml()
+        self.nominal_model = build_plant_spec(self.robot, get_scenario("nominal"), timestep).compile()
+        self.control_period = float(control_period or self.robot.control_period)
+        frame_skip = frame_skip_for(self.control_period, self._plant_model.opt.timestep)
+        self.metadata = {**ArmEnv.metadata, "render_fps": int(round(1.0 / self.control_period))}
+        super().__init__(
+            str(self.robot.scene_path),
+            frame_skip,
+            observation_space=None,
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera_name=self.robot.camera if render_mode != "human" else None,
+        )
+        self._bind_joints()
+        self.initial_noise = float(initial_noise)
+        self._reward_weights = (float(reward_tracking_weight), float(reward_effort_weight))
+        home = self._home_configuration()
+        self.task: Task = make_task(
+            task, home, self.robot.task_space, self.robot.task_defaults.get(task), task_params
+        )
+        self.duration = float(duration if duration is not None else self.task.default_duration)
+        self.n_steps = int(round(self.duration / self.control_period))
+        if self.n_steps < 1:
+            raise ValueError(f"duration ({self.duration} s) is shorter than one control period")
+        self.times = self.control_period * np.arange(self.n_steps + 1)
+        self.reference: Reference = self.task.reference(self.times)
+        box = spaces.Box(-np.inf, np.inf, shape=(self.n_joints,), dtype=np.float64)
+        self.observation_space = spaces.Dict({key: box for key in ("q", "qd", "q_ref", "qd_ref", "qdd_ref")})
+        self._step_index = 0
+        self._clipped_total = 0
+
+    # -- construction helpers ------------------------------------------------------------------------
+
+    def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
+        """Returns the plant built in __init__ (MujocoEnv would load the bare XML file instead)."""
+        model = self._plant_model
+        model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
+        model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
+        return model, mujoco.MjData(model)
+
+    def _set_action_space(self) -> spaces.Box:
+        """Returns float64 bounds from the actuators' ctrlrange (the plant computes in float64)."""
+        low, high = self.model.actuator_ctrlrange.copy().T
+        self.action_space = spaces.Box(low=low, high=high, dtype=np.float64)
+        return self.action_space
+
+    def _bind_joints(self) -> None:
+        """Finds the controlled joints' addresses and checks that actuator i drives joint i."""
+        model = self.model
+        names = self.robot.joints
+        self.n_joints = len(names)
+        if model.nu != self.n_joints:
+            raise ValueError(f"{self.robot.name}: {model.nu} actuators for {self.n_joints} controlled joints")
+        joint_ids = []
+        for i, name in enumerate(names):
+            joint_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+            if joint_id < 0:
+                raise ValueError(f"{self.robot.name}: the model has no joint {name!r}")
+            if model.actuator_trntype[i] != mujoco.mjtTrn.mjTRN_JOINT or model.actuator_trnid[i, 0] != joint_id:
+                raise ValueError(f"{self.robot.name}: actuator {i} does not drive joint {name!r}")
+            joint_ids.append(joint_id)
+        joint_ids = np.array(joint_ids)
+        self.qpos_index = model.jnt_qposadr[joint_ids].copy()
+        self.dof_index = model.jnt_dofadr[joint_ids].copy()
+        is_slide = model.jnt_type[joint_ids] == mujoco.mjtJoint.mjJNT_SLIDE
+        self.joint_units = tuple("m" if slide else "rad" for slide in is_slide)
+        self._noise_scale = np.where(is_slide, PRISMATIC_NOISE_RATIO, 1.0)
+        self._torque_limit = np.abs(model.actuator_ctrlrange).max(axis=1)
+        self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
+
+    def _home_configuration(self) -> np.ndarray:
+        """Returns the controlled joints' positions in the home keyframe, shape (n,)."""
+        key = self.model.key(self.robot.home_key)
+        return key.qpos[self.qpos_index].copy()
+
+    # -- episode -----------------------------------------------------------------------------------
+
+    def reset_model(self) -> dict[str, np.ndarray]:
+        """Puts the robot at rest at the task's start (plus the seeded perturbation)."""
+        qpos = self.model.key(self.robot.home_key).qpos.copy()
+        start = self.task.start
+        if self.initial_noise:
+            start = start + self.np_random.uniform(-self.initial_noise, self.initial_noise, size=start.shape)
+        qpos[self.qpos_index] = start
+        self.set_state(qpos, np.zeros(self.model.nv))
+        self._step_index = 0
+        self._clipped_total = 0
+        return self._get_obs()
+
+    def _get_reset_info(self) -> dict[str, Any]:
+        """Returns the info of the start state."""
+        return self._info(clipped=0, diverged=False)
+
+    def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
+        """Applies the torque over one control period and returns (obs, reward, terminated, truncated, info).
+
+        Raises:
+            ValueError: when the action has the wrong shape or a non-finite entry.
+        """
+        tau = np.asarray(action, dtype=np.float64)
+        if tau.shape != (self.n_joints,):
+            raise ValueError(f"action must have shape ({self.n_joints},), got {tau.shape}")
+        if not np.isfinite(tau).all():
+            raise ValueError(f"action must be finite, got {tau.tolist()} (joints {list(self.robot.joints)})")
+        applied = self.clip_action(tau)
+        clipped = int(np.count_nonzero(applied != tau))
+        self._clipped_total += clipped
+        self.data.ctrl[:] = applied
+        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        self._step_index += 1
+        diverged = self._diverged()
+        k = min(self._step_index, self.n_steps)
+        error = self.reference.q[k] - self.data.qpos[self.qpos_index]
+        tracking = float(error @ error)
+        normalized = applied / self._torque_limit
+        effort = float(normalized @ normalized)
+        w_tracking, w_effort = self._reward_weights
+        reward = -(w_tracking * tracking + w_effort * effort)
+        info = self._info(clipped=clipped, diverged=diverged)
+        info["reward_tracking"] = -w_tracking * tracking
+        info["reward_effort"] = -w_effort * effort
+        truncated = self._step_index >= self.n_steps
+        if self.render_mode == "human":
+            self.render()
+        return self._get_obs(), reward, diverged, truncated, info
+
+    def _diverged(self) -> bool:
+        """Returns True when the state is non-finite or MuJoCo flagged bad accelerations or state."""
+        if not (np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all()):
+            return True
+        warnings = self.data.warning.number
+        return any(warnings[w] for w in _DIVERGENCE_WARNINGS)
+
+    def _get_obs(self) -> dict[str, np.ndarray]:
+        """Returns the measured state and the reference at the current control instant."""
+        q = self.data.qpos[self.qpos_index]  # fancy indexing copies
+        qd = self.data.qvel[self.dof_index]
+        self.scenario.measure(q, qd, self.np_random, self._noise_scale)
+        k = min(self._step_index, self.n_steps)
+        reference = self.reference
+        return {
+            "q": q,
+            "qd": qd,
+            "q_ref": reference.q[k].copy(),
+            "qd_ref": reference.qd[k].copy(),
+            "qdd_ref": reference.qdd[k].copy(),
+        }
+
+    def _info(self, clipped: int, diverged: bool) -> dict[str, Any]:
+        """Returns the per-step info shared by reset and step."""
+        return {
+            "time": float(self.data.time),
+            "clipped": clipped,
+            "clipped_total": self._clipped_total,
+            "diverged": diverged,
+            "end_effector_position": self.data.site_xpos[self._site_id].copy(),
+        }
+
+    # -- conveniences for controllers, runners and recorders ----------------------------------------
+
+    def clip_action(self, tau: np.ndarray) -> np.ndarray:
+        """Returns the torque the actuators apply for a command: clipped to their limits."""
+        return np.clip(tau, self.action_space.low, self.action_space.high)
+
+    @property
+    def torque_limit(self) -> np.ndarray:
+        """Returns |tau_max| of each controlled joint, shape (n,), N m (N)."""
+        return self._torque_limit.copy()
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Returns the controlled joints in action order."""
+        return self.robot.joints
+
+    def true_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Returns the plant's true (q, qd) of the controlled joints, without sensor noise."""
+        return self.data.qpos[self.qpos_index], self.data.qvel[self.dof_index]

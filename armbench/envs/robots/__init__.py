@@ -1,0 +1,19 @@
+"""The registry of robot specs, one module per robot."""
+
+from __future__ import annotations
+
+from armbench.envs.robot_spec import RobotSpec
+from armbench.envs.robots.planar_2r import PLANAR_2R
+
+ROBOTS: dict[str, RobotSpec] = {spec.name: spec for spec in (PLANAR_2R,)}
+
+
+def get_robot(name: str) -> RobotSpec:
+    """Returns the spec of robot ``name``.
+
+    Raises:
+        ValueError: for an unknown name; the message lists the valid ones.
+    """
+    if name not in ROBOTS:
+        raise ValueError(f"unknown robot {name!r}; valid robots: {', '.join(ROBOTS)}")
+    return ROBOTS[name]

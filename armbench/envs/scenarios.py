@@ -1,0 +1,85 @@
+"""Scenarios: what differs from the nominal plant in an episode (payload, friction, sensor noise, ...).
+
+A scenario changes the plant (the MJCF the env simulates, and what its sensors report) and, for the model
+mismatch studies, the controller's belief about the robot; it never changes the task.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+# Converts the angular noise levels to prismatic joints, m/rad: an angle error of 1e-3 rad at a 0.1 m lever
+# arm moves a point by 1e-4 m, the resolution a linear encoder of the same class would have.
+PRISMATIC_NOISE_RATIO = 0.1
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A plant condition.
+
+    Attributes:
+        name: registry key.
+        description: one line for listings and reports.
+        payload_scale: multiple of the robot's rated payload (``RobotSpec.payload``) rigidly attached at
+            the end effector of the plant; the controller's model does not know about it.
+        friction_scale: factor on the plant's joint damping and dry friction (0 removes them).
+        position_noise: standard deviation of the Gaussian noise on the measured q of a revolute joint,
+            rad; a prismatic joint gets ``PRISMATIC_NOISE_RATIO`` m per rad of it.
+        velocity_noise: the same for the measured qd, rad/s.
+        model_error: relative error bound of the controller's model: each body's mass, inertia and
+            centre-of-mass offset and each joint's armature are scaled by 1 + U(-e, e) (seeded).
+    """
+
+    name: str
+    description: str
+    payload_scale: float = 0.0
+    friction_scale: float = 1.0
+    position_noise: float = 0.0
+    velocity_noise: float = 0.0
+    model_error: float = 0.0
+
+    def measure(
+        self, q: np.ndarray, qd: np.ndarray, rng: np.random.Generator, unit_scale: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Returns the sensor readings of (q, qd), adding this scenario's noise in place.
+
+        Args:
+            q: true joint positions, shape (n,), modified in place.
+            qd: true joint velocities, shape (n,), modified in place.
+            rng: the env's seeded generator.
+            unit_scale: per-joint factor on the noise (1 for revolute joints), shape (n,).
+        """
+        if self.position_noise:
+            q += self.position_noise * unit_scale * rng.standard_normal(q.shape)
+        if self.velocity_noise:
+            qd += self.velocity_noise * unit_scale * rng.standard_normal(qd.shape)
+        return q, qd
+
+
+SCENARIOS: dict[str, Scenario] = {
+    scenario.name: scenario
+    for scenario in (
+        Scenario("nominal", "the plant as modelled"),
+        Scenario("payload", "rated payload at the end effector, unknown to the controller", payload_scale=1.0),
+        Scenario(
+            "sensor_noise",
+            "Gaussian noise on the measured q (1e-3 rad) and qd (1e-2 rad/s)",
+            position_noise=1e-3,
+            velocity_noise=1e-2,
+        ),
+        Scenario("friction_off", "joint damping and dry friction removed from the plant", friction_scale=0.0),
+    )
+}
+
+
+def get_scenario(name: str) -> Scenario:
+    """Returns the registered scenario ``name``.
+
+    Raises:
+        ValueError: for an unknown name; the message lists the valid ones.
+    """
+    if name not in SCENARIOS:
+        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(SCENARIOS)}")
+    return SCENARIOS[name]

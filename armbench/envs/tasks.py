@@ -1,0 +1,311 @@
+"""Tasks: the reference trajectories q_ref(t), qd_ref(t), qdd_ref(t) a controller must follow.
+
+A task is a small dataclass built from the robot's home configuration and a few parameters (per-robot
+defaults live in the robot spec, ``RobotSpec.task_defaults``). It never touches MuJoCo data: the env asks
+for the whole reference at the control instants once per episode, so stepping costs an array lookup.
+Joint quantities are in joint units (rad for revolute, m for prismatic joints); times in s.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, NamedTuple
+
+import numpy as np
+
+from armbench.envs.task_space import TaskSpace
+
+
+class Reference(NamedTuple):
+    """A sampled joint reference; each array has shape (N, n)."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+
+def ramped_phase(t: np.ndarray, angular_rate: np.ndarray, ramp_time: float) -> tuple[np.ndarray, ...]:
+    """Returns a phase phi(t) whose rate rises smoothly from 0 to ``angular_rate`` over ``ramp_time``.
+
+    The rate follows the smootherstep 10s^3 - 15s^4 + 6s^5 (s = t / ramp_time), so phi and its first four
+    derivatives are continuous: a path driven by this phase starts at rest without an acceleration or jerk
+    jump, and finite differences of it (Cartesian tasks) stay accurate across the end of the ramp.
+
+    Args:
+        t: times, shape (N,), s.
+        angular_rate: final rate(s) of the phase, shape () or (n,), rad/s.
+        ramp_time: duration of the ramp, s (0 for no ramp).
+
+    Returns:
+        (phi, phi_dot, phi_ddot), each shape (N,) or (N, n).
+    """
+    t = np.asarray(t, dtype=float)[:, None] if np.ndim(angular_rate) else np.asarray(t, dtype=float)
+    w = np.asarray(angular_rate, dtype=float)
+    if ramp_time <= 0:
+        return w * t, w * np.ones_like(t), np.zeros_like(t * w)
+    T = ramp_time
+    in_ramp = t < T
+    s = np.clip(t, None, T) / T  # the polynomial extends smoothly to t < 0, which finite differences use
+    phi = np.where(in_ramp, w * T * (2.5 * s**4 - 3 * s**5 + s**6), w * (t - T / 2))
+    phi_dot = np.where(in_ramp, w * (10 * s**3 - 15 * s**4 + 6 * s**5), w)
+    phi_ddot = np.where(in_ramp, w * (30 * s**2 - 60 * s**3 + 30 * s**4) / T, 0.0)
+    return phi, phi_dot, phi_ddot
+
+
+def _per_joint(value: Any, n: int, name: str) -> np.ndarray:
+    """Broadcasts a scalar or a length-n sequence to a float array of shape (n,)."""
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 0:
+        return np.full(n, float(array))
+    if array.shape != (n,):
+        raise ValueError(f"task parameter {name!r} needs 1 or {n} values, got {array.tolist()}")
+    return array
+
+
+@dataclass
+class Task:
+    """Base of every task: the start configuration and a reference sampled at given times.
+
+    Attributes:
+        home: start configuration of the robot, shape (n,), joint units.
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+    home: np.ndarray
+
+    @property
+    def start(self) -> np.ndarray:
+        """Returns the configuration the robot starts each episode in, shape (n,)."""
+        return self.home
+
+    @property
+    def default_duration(self) -> float:
+        """Returns the episode length this task is designed for, s."""
+        raise NotImplementedError
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns the reference at times t, shape (N,), s."""
+        raise NotImplementedError
+
+
+@dataclass
+class SetPointStep(Task):
+    """A step: the reference jumps to home + offset at t = 0 and stays there."""
+
+    name: ClassVar[str] = "step"
+    description: ClassVar[str] = "set-point step from home to home + offset at t = 0"
+    offset: Any = 0.2
+    duration: float = 3.0
+
+    def __post_init__(self) -> None:
+        self.offset = _per_joint(self.offset, len(self.home), "offset")
+
+    @property
+    def default_duration(self) -> float:
+        """Returns the episode length, s."""
+        return self.duration
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns the constant goal home + offset with zero velocity and acceleration."""
+        shape = (len(t), len(self.home))
+        return Reference(np.broadcast_to(self.home + self.offset, shape).copy(), np.zeros(shape), np.zeros(shape))
+
+
+@dataclass
+class QuinticPointToPoint(Task):
+    """A rest-to-rest quintic from home to home + offset in ``move_time``, then a hold."""
+
+    name: ClassVar[str] = "quintic"
+    description: ClassVar[str] = "rest-to-rest quintic polynomial from home to home + offset, then hold"
+    offset: Any = 0.2
+    move_time: float = 2.0
+    hold_time: float = 1.0
+
+    def __post_init__(self) -> None:
+        self.offset = _per_joint(self.offset, len(self.home), "offset")
+        if self.move_time <= 0:
+            raise ValueError(f"task parameter 'move_time' must be > 0 s, got {self.move_time}")
+
+    @property
+    def default_duration(self) -> float:
+        """Returns the move plus hold time, s."""
+        return self.move_time + self.hold_time
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns s(t) = 10 u^3 - 15 u^4 + 6 u^5 (u = t / move_time) scaled by the offset."""
+        u = np.clip(np.asarray(t, dtype=float) / self.move_time, 0.0, 1.0)[:, None]
+        s = 10 * u**3 - 15 * u**4 + 6 * u**5
+        s_dot = (30 * u**2 - 60 * u**3 + 30 * u**4) / self.move_time
+        s_ddot = (60 * u - 180 * u**2 + 120 * u**3) / self.move_time**2
+        return Reference(self.home + s * self.offset, s_dot * self.offset, s_ddot * self.offset)
+
+
+@dataclass
+class JointSinusoid(Task):
+    """q_ref = home + A sin(phi(t)), one frequency per joint: a persistently exciting trajectory.
+
+    The phase rate ramps up smoothly over ``ramp_time`` (see ``ramped_phase``) so the motion starts at rest.
+    """
+
+    name: ClassVar[str] = "sinusoid"
+    description: ClassVar[str] = "sinusoid per joint around home (distinct frequencies, smooth start)"
+    amplitude: Any = 0.3
+    frequency: Any = 0.5
+    ramp_time: float = 0.5
+    duration: float = 5.0
+
+    def __post_init__(self) -> None:
+        n = len(self.home)
+        self.amplitude = _per_joint(self.amplitude, n, "amplitude")
+        self.frequency = _per_joint(self.frequency, n, "frequency")
+
+    @property
+    def default_duration(self) -> float:
+        """Returns the episode length, s."""
+        return self.duration
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns the sinusoid and its analytic derivatives."""
+        phi, phi_dot, phi_ddot = ramped_phase(t, 2 * np.pi * self.frequency, self.ramp_time)
+        a = self.amplitude
+        return Reference(
+            self.home + a * np.sin(phi),
+            a * np.cos(phi) * phi_dot,
+            a * (np.cos(phi) * phi_ddot - np.sin(phi) * phi_dot**2),
+        )
+
+
+# Step of the finite differences that turn a Cartesian path into joint rates, s. With a 5-point stencil
+# the truncation error is ~h^4 and the round-off of the second derivative ~64 eps |q| / (12 h^2) ~ 1e-9.
+_DIFFERENCE_STEP = 1e-3
+
+
+@dataclass
+class CartesianPath(Task):
+    """Base of the task-space paths: x(t) is mapped to joints through the robot's inverse kinematics.
+
+    Joint rates and accelerations come from 5-point central differences of the joint path, so one piece of
+    code serves every robot, with or without an analytic Jacobian or a closed-form inverse.
+    """
+
+    task_space: TaskSpace = field(default=None, repr=False)  # type: ignore[assignment]
+
+    def path(self, t: np.ndarray) -> np.ndarray:
+        """Returns the task-space path x(t), shape (N, m)."""
+        raise NotImplementedError
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns the joint reference through inverse kinematics of the sampled path."""
+        t = np.asarray(t, dtype=float)
+        h = _DIFFERENCE_STEP
+        stencil = t[:, None] + h * np.arange(-2, 3)[None, :]
+        times, where = np.unique(stencil, return_inverse=True)
+        q_samples = self.task_space.inverse_path(self.path(times), self.home)
+        q = q_samples[where.reshape(stencil.shape)]  # (N, 5, n)
+        qd = (q[:, 0] - 8 * q[:, 1] + 8 * q[:, 3] - q[:, 4]) / (12 * h)
+        qdd = (-q[:, 0] + 16 * q[:, 1] - 30 * q[:, 2] + 16 * q[:, 3] - q[:, 4]) / (12 * h**2)
+        return Reference(q[:, 2].copy(), qd, qdd)
+
+    @property
+    def home_pose(self) -> np.ndarray:
+        """Returns the task coordinates of the home configuration, shape (m,)."""
+        return np.asarray(self.task_space.forward(self.home), dtype=float)
+
+
+@dataclass
+class CartesianCircle(CartesianPath):
+    """A circle through the home pose in the plane of two task coordinates; the others are held."""
+
+    name: ClassVar[str] = "circle"
+    description: ClassVar[str] = "task-space circle through the home pose (inverse kinematics)"
+    radius: float = 0.05
+    period: float = 2.0
+    plane: Any = (0, 1)
+    ramp_time: float = 0.5
+    duration: float = 4.0
+
+    @property
+    def default_duration(self) -> float:
+        """Returns the episode length, s."""
+        return self.duration
+
+    def path(self, t: np.ndarray) -> np.ndarray:
+        """Returns the circle: centre one radius behind home along the first plane axis."""
+        i, j = (int(axis) for axis in self.plane)
+        phi, _, _ = ramped_phase(t, 2 * np.pi / self.period, self.ramp_time)
+        x = np.tile(self.home_pose, (len(t), 1))
+        x[:, i] += self.radius * (np.cos(phi) - 1.0)
+        x[:, j] += self.radius * np.sin(phi)
+        return x
+
+
+@dataclass
+class CartesianLine(CartesianPath):
+    """A straight line from the home pose to home + displacement and back, smooth at both ends."""
+
+    name: ClassVar[str] = "line"
+    description: ClassVar[str] = "task-space straight line from home and back (inverse kinematics)"
+    displacement: Any = 0.1
+    period: float = 2.0
+    ramp_time: float = 0.5
+    duration: float = 4.0
+
+    @property
+    def default_duration(self) -> float:
+        """Returns the episode length, s."""
+        return self.duration
+
+    def path(self, t: np.ndarray) -> np.ndarray:
+        """Returns home + displacement (1 - cos phi) / 2 with the smoothly ramped phase phi."""
+        displacement = _per_joint(self.displacement, self.task_space.dimension, "displacement")
+        phi, _, _ = ramped_phase(t, 2 * np.pi / self.period, self.ramp_time)
+        return self.home_pose + 0.5 * (1.0 - np.cos(phi))[:, None] * displacement
+
+
+TASKS: dict[str, type[Task]] = {
+    cls.name: cls for cls in (SetPointStep, QuinticPointToPoint, JointSinusoid, CartesianCircle, CartesianLine)
+}
+
+
+def task_parameters(cls: type[Task]) -> list[str]:
+    """Returns the names of the parameters a user may set for a task class."""
+    return [f.name for f in dataclasses.fields(cls) if f.name not in ("home", "task_space")]
+
+
+def make_task(
+    name: str,
+    home: np.ndarray,
+    task_space: TaskSpace | None,
+    defaults: Mapping[str, Any] | None = None,
+    params: Mapping[str, Any] | None = None,
+) -> Task:
+    """Returns the task ``name`` for a robot, its parameters taken from defaults then params.
+
+    Args:
+        name: a key of ``TASKS``.
+        home: start configuration, shape (n,).
+        task_space: the robot's task space, needed by Cartesian tasks (None if the robot has none).
+        defaults: the robot's default parameters for this task.
+        params: the user's overrides.
+
+    Raises:
+        ValueError: for an unknown task or parameter (the message lists the valid ones), or a Cartesian
+            task on a robot without a task space.
+    """
+    if name not in TASKS:
+        raise ValueError(f"unknown task {name!r}; valid tasks: {', '.join(sorted(TASKS))}")
+    cls = TASKS[name]
+    merged = {**(defaults or {}), **(params or {})}
+    valid = task_parameters(cls)
+    unknown = sorted(set(merged) - set(valid))
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {unknown} for task {name!r}; valid parameters: {valid}")
+    home = np.asarray(home, dtype=float).copy()
+    if issubclass(cls, CartesianPath):
+        if task_space is None:
+            raise ValueError(f"task {name!r} needs a Cartesian task space, which this robot does not have")
+        return cls(home=home, task_space=task_space, **merged)
+    return cls(home=home, **merged)
