@@ -1,0 +1,74 @@
+"""The controller registry: names, plug-ins through the entry-point group, gains and their errors."""
+
+from dataclasses import dataclass
+from importlib import metadata
+from typing import ClassVar
+
+import numpy as np
+import pytest
+
+from armbench.controllers import base, controller_names, get_controller_class, make_controller
+from armbench.envs import ArmEnv
+
+
+@dataclass
+class ConstantTorque:
+    """A third-party law for the plug-in test: a constant torque."""
+
+    name: ClassVar[str]
+    description: ClassVar[str] = "constant torque (test plug-in)"
+    per_joint: ClassVar[tuple[str, ...]] = ("torque",)
+    torque: object = 0.0
+
+    def reset(self, model, period):
+        pass
+
+    def act(self, obs):
+        return np.array(self.torque, dtype=float)
+
+    def signals(self):
+        return {}
+
+
+def test_builtin_laws_are_registered():
+    """pd and pd_gravity are available by name."""
+    assert {"pd", "pd_gravity"} <= set(controller_names())
+
+
+def test_unknown_controller_lists_the_valid_ones():
+    """A typo gives an error that names it and lists the controllers."""
+    with pytest.raises(ValueError, match=r"unknown controller 'pd_gravty'; valid controllers: .*pd_gravity"):
+        get_controller_class("pd_gravty")
+
+
+def test_third_party_controller_plugs_in_through_the_entry_point_group(monkeypatch):
+    """A package that declares an `armbench.controllers` entry point is found without editing armbench."""
+    entry_point = metadata.EntryPoint("constant_torque", f"{__name__}:ConstantTorque", base.ENTRY_POINT_GROUP)
+    real = metadata.entry_points
+    monkeypatch.setattr(
+        base.metadata,
+        "entry_points",
+        lambda group=None, **kw: [entry_point] if group == base.ENTRY_POINT_GROUP else real(group=group, **kw),
+    )
+    monkeypatch.delitem(base._REGISTRY, "constant_torque", raising=False)
+    assert "constant_torque" in controller_names()
+    controller = make_controller("constant_torque", ArmEnv("planar_2r"), gains={"torque": 1.5})
+    np.testing.assert_array_equal(controller.act({}), [1.5, 1.5])
+    base._REGISTRY.pop("constant_torque")
+
+
+def test_gains_are_robot_defaults_overridden_and_broadcast():
+    """A scalar override applies to every joint; the other gains keep the robot's defaults."""
+    env = ArmEnv("planar_2r")
+    controller = make_controller("pd", env, gains={"kp": 50.0})
+    np.testing.assert_array_equal(controller.kp, [50.0, 50.0])
+    np.testing.assert_array_equal(controller.kd, env.robot.default_gains["pd"]["kd"])
+
+
+def test_unknown_or_badly_sized_gain_is_an_error_listing_the_valid_ones():
+    """Errors name the bad gain and the valid names, or the expected length."""
+    env = ArmEnv("planar_2r")
+    with pytest.raises(ValueError, match=r"unknown gain\(s\) \['kpp'\].*\['kp', 'kd'\]"):
+        make_controller("pd", env, gains={"kpp": 1.0})
+    with pytest.raises(ValueError, match="needs 1 or 2 values"):
+        make_controller("pd", env, gains={"kp": [1.0, 2.0, 3.0]})
