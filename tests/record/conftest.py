@@ -1,9 +1,15 @@
-"""Shared fixtures of the armbench.record tests: a tiny 3-joint arm."""
+"""Shared fixtures of the armbench.record tests: a tiny 3-joint arm and a scripted run."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from pathlib import Path
+
 import mujoco
+import numpy as np
 import pytest
+
+from armbench.record import Recorder
 
 # One geom of each drawn kind, with non-trivial poses, plus a collision-only geom (group 3).
 MODEL_XML = """
@@ -42,6 +48,67 @@ MODEL_XML = """
 </mujoco>
 """
 
+CONFIG = {"robot": "record_test", "controller": {"name": "pd", "kp": [10.0, 10.0, 5.0]},
+          "seed": 7, "control_period": 0.001}
+METADATA = {"armbench": "0.1.0", "robot": "record_test", "seed": 7, "timestep": 0.001,
+            "gains": {"kp": [10.0, 10.0, 5.0]}}
+
+
 @pytest.fixture
 def model() -> mujoco.MjModel:
     return mujoco.MjModel.from_xml_string(MODEL_XML)
+
+
+@dataclass
+class Written:
+    """Everything a scripted run passed to log_step, stacked per topic and field."""
+
+    topics: dict[str, dict[str, list]] = field(default_factory=dict)
+
+    def add(self, topic: str, **fields) -> None:
+        columns = self.topics.setdefault(topic, {})
+        for name, value in fields.items():
+            columns.setdefault(name, []).append(np.array(value, dtype=float, copy=True))
+
+    def arrays(self) -> dict[str, dict[str, np.ndarray]]:
+        return {t: {k: np.stack(v) for k, v in cols.items()} for t, cols in self.topics.items()}
+
+
+def run(recorder: Recorder, model: mujoco.MjModel, steps: int, *, nan_from: int | None = None,
+        ) -> Written:
+    """Steps the model under a scripted torque and logs every step; returns what was logged.
+
+    From step nan_from on, the reference and a signal hold NaN and +-inf, as a diverged run's do.
+    """
+    data = mujoco.MjData(model)
+    written = Written()
+    ee = model.site("end_effector").id
+    for k in range(steps):
+        raw = 3.0 * np.sin(0.01 * k + np.arange(3))
+        tau = np.clip(raw, -2.0, 2.0)
+        data.ctrl[:] = tau
+        mujoco.mj_step(model, data)
+        t = data.time
+        phase = t + np.arange(3)
+        q_ref, qd_ref, qdd_ref = np.sin(phase), np.cos(phase), -np.sin(phase)
+        signals = {"error_norm": float(np.linalg.norm(q_ref - data.qpos)), "s": data.qvel - qd_ref}
+        if nan_from is not None and k >= nan_from:
+            qdd_ref = np.array([np.nan, np.inf, -np.inf])
+            signals["error_norm"] = np.nan
+        plant = {"end_effector_position": data.site_xpos[ee].copy(), "clipped_actions": raw != tau}
+        recorder.log_step(data, q=data.qpos, qd=data.qvel, tau=tau, q_ref=q_ref, qd_ref=qd_ref,
+                          qdd_ref=qdd_ref, signals=signals, plant=plant)
+        written.add("/armbench/state", t=t, q=data.qpos, qd=data.qvel, tau=tau, qpos=data.qpos,
+                    qvel=data.qvel)
+        written.add("/armbench/reference", t=t, q_ref=q_ref, qd_ref=qd_ref, qdd_ref=qdd_ref)
+        written.add("/armbench/controller", t=t, **signals)
+        written.add("/armbench/plant", t=t, **plant)
+    return written
+
+
+def record(path: Path, model: mujoco.MjModel, steps: int, **kwargs) -> Written:
+    """Records a complete run of the given number of steps to path."""
+    nan_from = kwargs.pop("nan_from", None)
+    with Recorder(path, model, model_xml=MODEL_XML, config=CONFIG, metadata=METADATA,
+                  **kwargs) as recorder:
+        return run(recorder, model, steps, nan_from=nan_from)
