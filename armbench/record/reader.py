@@ -32,8 +32,9 @@ class RunLog:
 
     Attributes:
         path: the file read.
-        topics: topic -> field -> array stacked over the topic's messages in file order:
-            scalars (N,), vectors (N, k); NaN where the log holds null. ``/tf`` is flattened to
+        topics: for each topic that has messages, field -> array stacked over the topic's
+            messages in file order: scalars (N,), vectors (N, k); +-inf as written, NaN where
+            the log holds null. ``/tf`` is flattened to
             ``t`` (s, from the log time in ns) and, per body, ``<body>.translation`` (N, 3) in m
             and ``<body>.rotation`` (N, 4) in Foxglove order (x, y, z, w). ``/scene`` is not here
             (see ``scene``).
@@ -90,6 +91,7 @@ def read_log(path: str | Path) -> RunLog:
     Raises:
         LogReadError: when the file is not MCAP, is corrupt, or lacks the ``armbench`` metadata,
             ``model.xml`` or ``config.json`` (the message names the file and what is wrong).
+        OSError: when the file cannot be opened (FileNotFoundError, ...).
     """
     path = Path(path)
     contents = scan_mcap(path)

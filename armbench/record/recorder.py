@@ -1,5 +1,18 @@
 """Recorder: writes one run to one MCAP file (JSON messages, zstd chunks, sim-time stamps).
 
+Topics (schemas in :mod:`armbench.record.schemas`):
+
+=======================  ==============================  =====================================
+topic                    schema                          written
+=======================  ==============================  =====================================
+/armbench/state          armbench.JointState             every step: t, q, qd, tau, qpos, qvel
+/armbench/reference      armbench.Reference              every step: t, q_ref, qd_ref, qdd_ref
+/armbench/controller     armbench.ControllerSignals      every step: t and the signals() dict
+/armbench/plant          armbench.PlantInfo              every step: t and the plant info dict
+/tf                      foxglove.FrameTransforms        every ``tf_period`` s, first, last step
+/scene                   foxglove.SceneUpdate            once, at the first step
+=======================  ==============================  =====================================
+
 File layout, in write order: header; metadata ``armbench`` (the run's settings); attachments
 ``model.xml`` and ``config.json``; then chunks holding the schemas, channels and messages; the
 metadata ``armbench.outcome`` at close; MCAP's summary and footer. Everything a reader needs before
@@ -10,8 +23,8 @@ Log time and publish time of every message are the simulation time ``mjData.time
 Loss window: messages are buffered in the current chunk until it holds ``chunk_size`` bytes of
 uncompressed records; the chunk is then compressed and written, and the file flushed, at once. A
 hard kill (SIGKILL, power loss) loses the unwritten chunk, which :func:`~armbench.record.read_log`
-reports. At about 2 kB per 1 kHz control step for a 6-joint arm, the default 256 KiB is roughly
-0.13 s of simulated time.
+reports. A 6-joint arm logs about 1.5 kB per step (uncompressed, /tf at 60 Hz), so the default
+256 KiB chunk holds about 0.18 s of a 1 kHz run (measured: 177 steps per chunk).
 """
 
 from __future__ import annotations
@@ -30,6 +43,7 @@ from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
 from armbench import __version__
 from armbench.record import foxglove, schemas
 from armbench.record.jsonenc import FlatEncoder, dumps
+from armbench.record.packing import SignalPacker, as_vector
 
 STATUSES = ("completed", "interrupted")
 METADATA_RUN = "armbench"
@@ -47,52 +61,6 @@ def _ns(t: float) -> int:
 def _metadata_strings(metadata: Mapping[str, Any]) -> dict[str, str]:
     """Returns metadata with every non-string value JSON-encoded."""
     return {str(k): v if isinstance(v, str) else dumps(v) for k, v in metadata.items()}
-
-
-class _SignalPacker:
-    """Flattens a fixed-key dict of scalars and vectors (signals, plant info) into floats.
-
-    The keys and the shape of every value are fixed by the first dict seen.
-    """
-
-    def __init__(self, topic: str, first: Mapping[str, Any]):
-        self.topic = topic
-        self.keys = frozenset(first)
-        if "t" in self.keys:
-            raise ValueError(f"{topic}: the key 't' is reserved for the time; rename it")
-        self.shapes: dict[str, int | None] = {}
-        for key, value in first.items():
-            shape = np.shape(value)
-            if len(shape) > 1:
-                raise ValueError(
-                    f"{topic}: {key!r} has shape {shape}; log scalars or 1-D vectors only "
-                    "(flatten it and say so in the key name)"
-                )
-            self.shapes[str(key)] = shape[0] if shape else None
-        self.encoder = FlatEncoder({"t": None, **self.shapes})
-
-    def encode(self, t: float, values: Mapping[str, Any]) -> bytes:
-        """Returns the JSON message {"t": t, key: value ...} for values."""
-        if values.keys() != self.keys:
-            missing, extra = sorted(self.keys - values.keys()), sorted(values.keys() - self.keys)
-            raise ValueError(
-                f"{self.topic}: keys are fixed per run; missing {missing}, unexpected {extra}"
-            )
-        flat = [t]
-        for key, length in self.shapes.items():
-            if length is None:
-                flat.append(float(values[key]))
-            else:
-                flat += _vector(f"{self.topic} {key!r}", values[key], length)
-        return self.encoder.encode(flat)
-
-
-def _vector(name: str, value: Any, length: int) -> list[float]:
-    """Returns value as a list of floats, checking its length."""
-    out = np.asarray(value, dtype=np.float64).tolist()
-    if not isinstance(out, list) or len(out) != length:
-        raise ValueError(f"{name} must have shape ({length},), got shape {np.shape(value)}")
-    return out
 
 
 class Recorder:
@@ -148,28 +116,31 @@ class Recorder:
         self._steps = 0
         self._closed = False
 
-        self._file = open(self.path, "wb")  # noqa: SIM115 - closed in close()
+        self._file = open(self.path, "wb")  # closed by close()
         self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
-        self._writer.start(profile="", library=f"armbench {__version__}; {LIBRARY_IDENTIFIER}")
-        self._writer.add_metadata(METADATA_RUN, run_metadata)
-        created = time.time_ns()
-        self._writer.add_attachment(created, 0, ATTACHMENT_MODEL, "application/xml",
-                                    model_xml.encode())
-        self._writer.add_attachment(created, 0, ATTACHMENT_CONFIG, "application/json",
-                                    config_bytes)
-        self._file.flush()
+        self._write_run_records(run_metadata, model_xml.encode(), config_bytes)
         self._state_ch = self._channel(schemas.TOPIC_STATE, schemas.joint_state_schema())
         self._ref_ch = self._channel(schemas.TOPIC_REFERENCE, schemas.reference_schema())
         self._tf_ch = self._channel(schemas.TOPIC_TF, schemas.frame_transforms_schema())
         self._scene_ch = self._channel(schemas.TOPIC_SCENE, schemas.scene_update_schema())
         # Known at the first step: the controller/plant keys and the joint-vector lengths.
-        self._signals: _SignalPacker | None = None
-        self._plant: _SignalPacker | None = None
+        self._signals: SignalPacker | None = None
+        self._plant: SignalPacker | None = None
         self._ctrl_ch = self._plant_ch = 0
         self._n: dict[str, int] = {}
         self._next_tf_ns = 0
         self._last_t_ns = 0
         self._last_tf_ns: int | None = None
+
+    def _write_run_records(self, run_metadata: dict[str, str], model_xml: bytes,
+                           config: bytes) -> None:
+        """Writes the header, the run metadata and the attachments, and flushes them to disk."""
+        self._writer.start(profile="", library=f"armbench {__version__}; {LIBRARY_IDENTIFIER}")
+        self._writer.add_metadata(METADATA_RUN, run_metadata)
+        created = time.time_ns()
+        self._writer.add_attachment(created, 0, ATTACHMENT_MODEL, "application/xml", model_xml)
+        self._writer.add_attachment(created, 0, ATTACHMENT_CONFIG, "application/json", config)
+        self._file.flush()
 
     def _channel(self, topic: str, schema: dict[str, Any]) -> int:
         schema_id = self._writer.register_schema(schema["title"], "jsonschema",
@@ -188,14 +159,19 @@ class Recorder:
         return False
 
     def _first_step(self, t_ns: int, vectors: Mapping[str, Any], signals, plant) -> None:
-        self._n = {name: int(np.size(v)) for name, v in vectors.items()}
-        n = self._n
+        """Fixes the vector lengths and signal keys, registers their channels, writes /scene."""
+        for name, value in vectors.items():
+            if np.ndim(value) != 1:
+                raise ValueError(f"{name} must be a vector, got shape {np.shape(value)}")
+        n = {name: len(value) for name, value in vectors.items()}
+        packers = (SignalPacker(schemas.TOPIC_CONTROLLER, signals),
+                   SignalPacker(schemas.TOPIC_PLANT, plant))  # may raise: nothing written yet
+        self._n = n
+        self._signals, self._plant = packers
         self._state_enc = FlatEncoder({"t": None, "q": n["q"], "qd": n["qd"], "tau": n["tau"],
                                        "qpos": self._model.nq, "qvel": self._model.nv})
         self._ref_enc = FlatEncoder({"t": None, "q_ref": n["q_ref"], "qd_ref": n["qd_ref"],
                                      "qdd_ref": n["qdd_ref"]})
-        self._signals = _SignalPacker(schemas.TOPIC_CONTROLLER, signals)
-        self._plant = _SignalPacker(schemas.TOPIC_PLANT, plant)
         self._ctrl_ch = self._channel(schemas.TOPIC_CONTROLLER,
                                       schemas.controller_schema(self._signals.shapes))
         self._plant_ch = self._channel(schemas.TOPIC_PLANT,
@@ -240,19 +216,19 @@ class Recorder:
         t_ns = _ns(t)
         vectors = {"q": q, "qd": qd, "tau": tau, "q_ref": q_ref, "qd_ref": qd_ref,
                    "qdd_ref": qdd_ref}
-        if self._steps == 0:
+        if self._signals is None:
             self._first_step(t_ns, vectors, signals, plant)
         n = self._n
         state = [t]
-        state += _vector("q", q, n["q"])
-        state += _vector("qd", qd, n["qd"])
-        state += _vector("tau", tau, n["tau"])
+        state += as_vector("q", q, n["q"])
+        state += as_vector("qd", qd, n["qd"])
+        state += as_vector("tau", tau, n["tau"])
         state += data.qpos.tolist()
         state += data.qvel.tolist()
         ref = [t]
-        ref += _vector("q_ref", q_ref, n["q_ref"])
-        ref += _vector("qd_ref", qd_ref, n["qd_ref"])
-        ref += _vector("qdd_ref", qdd_ref, n["qdd_ref"])
+        ref += as_vector("q_ref", q_ref, n["q_ref"])
+        ref += as_vector("qd_ref", qd_ref, n["qd_ref"])
+        ref += as_vector("qdd_ref", qdd_ref, n["qdd_ref"])
         ctrl = self._signals.encode(t, signals)
         plant_msg = self._plant.encode(t, plant)
         add = self._writer.add_message
