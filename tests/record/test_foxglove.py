@@ -145,3 +145,33 @@ def test_unnamed_bodies_get_a_frame_id_from_their_index():
     model = mujoco.MjModel.from_xml_string(
         "<mujoco><worldbody><body><freejoint/><geom size='0.1'/></body></worldbody></mujoco>")
     assert foxglove.body_frame_ids(model) == ["world", "body1"]
+
+
+def test_ellipsoid_mesh_and_infinite_plane_are_approximated_as_documented():
+    model = mujoco.MjModel.from_xml_string("""
+      <mujoco>
+        <asset><mesh name="wedge" vertex="0 0 0  0.2 0 0  0 0.4 0  0 0 0.6"/></asset>
+        <worldbody>
+          <geom name="ground" type="plane" size="0 0 1"/>
+          <body name="b">
+            <geom type="ellipsoid" size="0.1 0.2 0.3"/>
+            <geom name="wedge_geom" type="mesh" mesh="wedge"/>
+          </body>
+        </worldbody>
+      </mujoco>""")
+    scene = foxglove.scene_update(model, 0)
+    body = _entity(scene, "b")
+    (ellipsoid,) = body["spheres"]
+    np.testing.assert_allclose(_xyz(ellipsoid["size"]), [0.2, 0.4, 0.6], **TOL)
+    (box,) = body["cubes"]  # the mesh's bounding box, in the geom frame the compiler chose
+    g = model.geom("wedge_geom").id
+    aabb, rotation = model.geom_aabb[g], np.zeros(9)
+    mujoco.mju_quat2Mat(rotation, model.geom_quat[g])
+    centre = model.geom_pos[g] + rotation.reshape(3, 3) @ aabb[:3]
+    np.testing.assert_allclose(_xyz(box["size"]), 2 * aabb[3:], **TOL)
+    np.testing.assert_allclose(_xyz(box["pose"]["position"]), centre, **TOL)
+    np.testing.assert_allclose(_xyzw(box["pose"]["orientation"]),
+                               [*model.geom_quat[g][1:], model.geom_quat[g][0]], **TOL)
+    (ground,) = _entity(scene, "world")["cubes"]
+    side = 4 * model.stat.extent
+    np.testing.assert_allclose(_xyz(ground["size"])[:2], [side, side], **TOL)
