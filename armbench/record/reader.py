@@ -101,9 +101,9 @@ def read_log(path: str | Path) -> RunLog:
         last = max((m.log_time for m in contents.messages), default=None)
         until = "no step" if last is None else f"up to t = {last / 1e9:.6g} s"
         warnings.warn(
-            f"{path} has no MCAP footer (the run was cut short); recovered "
+            f"{path} does not end with an MCAP footer (the run was cut short); recovered "
             f"{len(contents.messages)} messages ({until}) from {contents.chunks} complete "
-            "chunks; the chunk being written when it stopped is lost",
+            "chunks; whatever came after the last complete chunk is lost",
             TruncatedLogWarning,
             stacklevel=2,
         )
