@@ -1,0 +1,313 @@
+"""Recorder: writes one run to one MCAP file (JSON messages, zstd chunks, sim-time stamps).
+
+Topics (schemas in :mod:`armbench.record.schemas`):
+
+=======================  ==============================  =====================================
+topic                    schema                          written
+=======================  ==============================  =====================================
+/armbench/state          armbench.JointState             every step: t, q, qd, tau, qpos, qvel
+/armbench/reference      armbench.Reference              every step: t, q_ref, qd_ref, qdd_ref
+/armbench/controller     armbench.ControllerSignals      every step: t and the signals() dict
+/armbench/plant          armbench.PlantInfo              every step: t and the plant info dict
+/tf                      foxglove.FrameTransforms        every ``tf_period`` s, first, last step
+/scene                   foxglove.SceneUpdate            once, at the first step
+=======================  ==============================  =====================================
+
+File layout, in write order: header; metadata ``armbench`` (the run's settings); attachments
+``model.xml`` and ``config.json``; then chunks holding the schemas, channels and messages; the
+metadata ``armbench.outcome`` at close; MCAP's summary and footer. Everything a reader needs before
+the first message is flushed to disk in ``__init__``.
+
+Log time and publish time of every message are the simulation time ``mjData.time`` in ns.
+
+Loss window: messages are buffered in the current chunk until it holds ``chunk_size`` bytes of
+uncompressed records; the chunk is then compressed and written, and the file flushed, at once. A
+hard kill (SIGKILL, power loss) loses the unwritten chunk, which :func:`~armbench.record.read_log`
+reports. A 6-joint arm logs about 1.5 kB per step (uncompressed, /tf at 60 Hz), so the default
+256 KiB chunk holds about 0.18 s of a 1 kHz run (measured: 177 steps per chunk).
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Mapping
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+import mujoco
+import numpy as np
+from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
+
+from armbench import __version__
+from armbench.record import foxglove, schemas
+from armbench.record.jsonenc import FlatEncoder, dumps
+from armbench.record.packing import SignalPacker, as_vector
+
+STATUSES = ("completed", "interrupted")
+METADATA_RUN = "armbench"
+METADATA_OUTCOME = "armbench.outcome"
+ATTACHMENT_MODEL = "model.xml"
+ATTACHMENT_CONFIG = "config.json"
+_EMPTY: Mapping[str, Any] = MappingProxyType({})
+
+
+def _ns(t: float) -> int:
+    """Returns a simulation time in s as integer ns (MCAP log time)."""
+    return int(round(t * 1e9))
+
+
+def _metadata_strings(metadata: Mapping[str, Any]) -> dict[str, str]:
+    """Returns metadata with every non-string value JSON-encoded."""
+    return {str(k): v if isinstance(v, str) else dumps(v) for k, v in metadata.items()}
+
+
+class Recorder:
+    """Writes a run to an MCAP file; use as a context manager.
+
+    ``with Recorder(...) as rec:`` closes the file when the block ends: with status
+    ``"completed"``, or ``"interrupted"`` and the exception's text when an exception (including
+    ``KeyboardInterrupt``) escapes the block. The exception is never swallowed.
+
+    Args:
+        path: the ``.mcap`` file to create (overwritten if present).
+        model: the plant's model; its bodies and geoms give ``/tf`` and ``/scene``.
+        model_xml: the compiled model XML (``mujoco.mj_saveLastXML``), stored as ``model.xml``.
+        config: the full run configuration, stored as ``config.json``.
+        metadata: run settings (versions, robot, controller, gains, seed, timestep ...), stored as
+            the metadata record ``armbench``; non-string values are JSON-encoded.
+        tf_period: simulation time between two ``/tf`` messages, s (0 = every step). The first and
+            the last step are always written.
+        chunk_size: uncompressed bytes per MCAP chunk; also the most a hard kill can lose.
+
+    Raises:
+        ValueError: for a negative tf_period or a non-positive chunk_size.
+        TypeError: when config or metadata hold values that are not data (see ``jsonenc``).
+    """
+
+    def __init__(
+        self,
+        path: str | Path,
+        model: mujoco.MjModel,
+        *,
+        model_xml: str,
+        config: Mapping[str, Any],
+        metadata: Mapping[str, Any],
+        tf_period: float = 1 / 60,
+        chunk_size: int = 256 * 1024,
+    ):
+        if not tf_period >= 0:
+            raise ValueError(f"tf_period must be >= 0 s, got {tf_period!r}")
+        if chunk_size <= 0:
+            raise ValueError(f"chunk_size must be > 0 bytes, got {chunk_size!r}")
+        # Encode everything that can fail before creating the file.
+        config_bytes = dumps(dict(config)).encode()
+        run_metadata = _metadata_strings(metadata)
+        self.path = Path(path)
+        self._model = model
+        self._tf = foxglove.FrameTransformsEncoder(model)
+        self._tf_period_ns = _ns(tf_period)
+        # Body poses come from qpos through our own MjData: mj_step leaves data.xpos one step
+        # behind data.qpos, and the recorder must not run kinematics on the plant's data.
+        self._kin = mujoco.MjData(model)
+        self._last_qpos = np.zeros(model.nq)
+        self._last_mocap = (np.zeros((model.nmocap, 3)), np.zeros((model.nmocap, 4)))
+        self._steps = 0
+        self._closed = False
+
+        self._file = open(self.path, "wb")  # closed by close()
+        self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+        self._write_run_records(run_metadata, model_xml.encode(), config_bytes)
+        self._state_ch = self._channel(schemas.TOPIC_STATE, schemas.joint_state_schema())
+        self._ref_ch = self._channel(schemas.TOPIC_REFERENCE, schemas.reference_schema())
+        self._tf_ch = self._channel(schemas.TOPIC_TF, schemas.frame_transforms_schema())
+        self._scene_ch = self._channel(schemas.TOPIC_SCENE, schemas.scene_update_schema())
+        # Known at the first step: the controller/plant keys and the joint-vector lengths.
+        self._signals: SignalPacker | None = None
+        self._plant: SignalPacker | None = None
+        self._ctrl_ch = self._plant_ch = 0
+        self._n: dict[str, int] = {}
+        self._next_tf_ns = 0
+        self._last_t_ns = 0
+        self._last_tf_ns: int | None = None
+
+    def _write_run_records(self, run_metadata: dict[str, str], model_xml: bytes,
+                           config: bytes) -> None:
+        """Writes the header, the run metadata and the attachments, and flushes them to disk."""
+        self._writer.start(profile="", library=f"armbench {__version__}; {LIBRARY_IDENTIFIER}")
+        self._writer.add_metadata(METADATA_RUN, run_metadata)
+        created = time.time_ns()
+        self._writer.add_attachment(created, 0, ATTACHMENT_MODEL, "application/xml", model_xml)
+        self._writer.add_attachment(created, 0, ATTACHMENT_CONFIG, "application/json", config)
+        self._file.flush()
+
+    def _channel(self, topic: str, schema: dict[str, Any]) -> int:
+        schema_id = self._writer.register_schema(schema["title"], "jsonschema",
+                                                 dumps(schema).encode())
+        return self._writer.register_channel(topic, "json", schema_id)
+
+    def __enter__(self) -> Recorder:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        if exc_type is None:
+            self.close()
+        else:
+            error = "".join(traceback.format_exception_only(exc_type, exc)).strip()
+            self.close(status="interrupted", error=error)
+        return False
+
+    def _first_step(self, t_ns: int, vectors: Mapping[str, Any], signals, plant) -> None:
+        """Fixes the vector lengths and signal keys, registers their channels, writes /scene."""
+        for name, value in vectors.items():
+            if np.ndim(value) != 1:
+                raise ValueError(f"{name} must be a vector, got shape {np.shape(value)}")
+        n = {name: len(value) for name, value in vectors.items()}
+        packers = (SignalPacker(schemas.TOPIC_CONTROLLER, signals),
+                   SignalPacker(schemas.TOPIC_PLANT, plant))  # may raise: nothing written yet
+        self._n = n
+        self._signals, self._plant = packers
+        self._state_enc = FlatEncoder({"t": None, "q": n["q"], "qd": n["qd"], "tau": n["tau"],
+                                       "qpos": self._model.nq, "qvel": self._model.nv})
+        self._ref_enc = FlatEncoder({"t": None, "q_ref": n["q_ref"], "qd_ref": n["qd_ref"],
+                                     "qdd_ref": n["qdd_ref"]})
+        self._ctrl_ch = self._channel(schemas.TOPIC_CONTROLLER,
+                                      schemas.controller_schema(self._signals.shapes))
+        self._plant_ch = self._channel(schemas.TOPIC_PLANT,
+                                       schemas.plant_schema(self._plant.shapes))
+        scene = dumps(foxglove.scene_update(self._model, t_ns)).encode()
+        self._writer.add_message(self._scene_ch, t_ns, scene, t_ns)
+        self._next_tf_ns = t_ns
+
+    def log_step(
+        self,
+        data: mujoco.MjData,
+        *,
+        q: np.ndarray,
+        qd: np.ndarray,
+        tau: np.ndarray,
+        q_ref: np.ndarray,
+        qd_ref: np.ndarray,
+        qdd_ref: np.ndarray,
+        signals: Mapping[str, float | np.ndarray] = _EMPTY,
+        plant: Mapping[str, float | np.ndarray] = _EMPTY,
+    ) -> None:
+        """Logs one control step at t = data.time; qpos, qvel and body poses are read from data.
+
+        The body poses of ``/tf`` are computed from data.qpos (and the mocap poses), so they
+        belong to time t even right after ``mj_step``, which leaves data.xpos one step behind.
+
+        Args:
+            data: the plant's data after the step.
+            q, qd: measured positions and velocities of the controlled joints, shape (n,).
+            tau: torque applied after clipping, shape (n,), N m.
+            q_ref, qd_ref, qdd_ref: the reference at t, shape (n,).
+            signals: the controller's signals() (keys and shapes fixed by the first step).
+            plant: per-step plant quantities from the env's info (keys fixed likewise).
+
+        Raises:
+            RuntimeError: when the recorder is closed.
+            ValueError: when a vector's length or the signal/plant keys differ from the first step.
+        """
+        if self._closed:
+            raise RuntimeError(f"Recorder for {self.path} is closed")
+        t = float(data.time)
+        t_ns = _ns(t)
+        vectors = {"q": q, "qd": qd, "tau": tau, "q_ref": q_ref, "qd_ref": qd_ref,
+                   "qdd_ref": qdd_ref}
+        if self._signals is None:
+            self._first_step(t_ns, vectors, signals, plant)
+        n = self._n
+        state = [t]
+        state += as_vector("q", q, n["q"])
+        state += as_vector("qd", qd, n["qd"])
+        state += as_vector("tau", tau, n["tau"])
+        state += data.qpos.tolist()
+        state += data.qvel.tolist()
+        ref = [t]
+        ref += as_vector("q_ref", q_ref, n["q_ref"])
+        ref += as_vector("qd_ref", qd_ref, n["qd_ref"])
+        ref += as_vector("qdd_ref", qdd_ref, n["qdd_ref"])
+        ctrl = self._signals.encode(t, signals)
+        plant_msg = self._plant.encode(t, plant)
+        add = self._writer.add_message
+        add(self._state_ch, t_ns, self._state_enc.encode(state), t_ns)
+        add(self._ref_ch, t_ns, self._ref_enc.encode(ref), t_ns)
+        add(self._ctrl_ch, t_ns, ctrl, t_ns)
+        add(self._plant_ch, t_ns, plant_msg, t_ns)
+        if t_ns >= self._next_tf_ns:
+            self._write_tf(data.qpos, data.mocap_pos, data.mocap_quat, t_ns)
+            self._next_tf_ns += self._tf_period_ns
+            if self._next_tf_ns <= t_ns:  # a jump in time: don't catch up with a burst
+                self._next_tf_ns = t_ns + self._tf_period_ns
+        else:  # kept for the last step's /tf, written at close
+            np.copyto(self._last_qpos, data.qpos)
+            np.copyto(self._last_mocap[0], data.mocap_pos)
+            np.copyto(self._last_mocap[1], data.mocap_quat)
+        self._last_t_ns = t_ns
+        self._steps += 1
+        # A chunk is written when full; flush it to the OS at once so a kill loses at most
+        # the chunk in progress (a no-op costing well under a microsecond otherwise).
+        self._file.flush()
+
+    def _write_tf(self, qpos: np.ndarray, mocap_pos: np.ndarray, mocap_quat: np.ndarray,
+                  t_ns: int) -> None:
+        kin = self._kin
+        kin.qpos[:] = qpos
+        kin.mocap_pos[:] = mocap_pos
+        kin.mocap_quat[:] = mocap_quat
+        mujoco.mj_kinematics(self._model, kin)
+        # Non-finite poses (a diverged run) are not drawn: Foxglove's schema has no NaN.
+        # The NaNs are in /armbench/state.
+        if self._tf.load(kin.xpos, kin.xquat):
+            self._writer.add_message(self._tf_ch, t_ns, self._tf.encode(t_ns).encode(), t_ns)
+        self._last_tf_ns = t_ns
+
+    def close(
+        self,
+        *,
+        status: str = "completed",
+        error: str | None = None,
+        summary: Mapping[str, Any] | None = None,
+    ) -> None:
+        """Writes the last /tf and the ``armbench.outcome`` metadata, and finishes the file.
+
+        Calling it again does nothing.
+
+        Args:
+            status: ``"completed"`` or ``"interrupted"``.
+            error: the error text, if the run ended with one.
+            summary: extra results, written as ``summary.<key>`` with JSON-encoded values.
+
+        Raises:
+            ValueError: for an unknown status (the file stays open).
+            TypeError: when a summary value is not data (the file stays open).
+        """
+        if self._closed:
+            return
+        if status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES}, got {status!r}")
+        outcome = {"status": status, "steps": str(self._steps)}
+        if error is not None:
+            outcome["error"] = str(error)
+        for key, value in (summary or {}).items():
+            outcome[f"summary.{key}"] = dumps(value)  # may raise TypeError: file stays open
+        self._closed = True
+        try:
+            if self._steps and self._last_tf_ns != self._last_t_ns:
+                self._write_tf(self._last_qpos, *self._last_mocap, self._last_t_ns)
+            self._writer.add_metadata(METADATA_OUTCOME, outcome)
+            self._writer.finish()
+        finally:
+            self._file.close()
+
+    @property
+    def closed(self) -> bool:
+        """Returns True once close() has run."""
+        return self._closed
+
+    @property
+    def steps(self) -> int:
+        """Returns the number of steps logged so far."""
+        return self._steps
