@@ -250,7 +250,15 @@ def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, mo
         "joint_units": list(env.joint_units),
         "camera": env.robot.camera,
     }
-    recorder = Recorder(log_path, env.model, model_xml=env.plant_xml, config=config.to_dict(), metadata=metadata)
-    recorder.add_attachment("model.mjb", "application/x-mujoco-mjb", model_to_bytes(env.model))
-    recorder.add_attachment("controller_model.mjb", "application/x-mujoco-mjb", model_to_bytes(model.model))
-    return recorder
+    binary = "application/x-mujoco-mjb"
+    return Recorder(
+        log_path,
+        env.model,
+        model_xml=env.plant_xml,
+        config=config.to_dict(),
+        metadata=metadata,
+        attachments={
+            "model.mjb": (binary, model_to_bytes(env.model)),
+            "controller_model.mjb": (binary, model_to_bytes(model.model)),
+        },
+    )

@@ -232,6 +232,9 @@ class ArmEnv(MujocoEnv):
         self._clipped_total += clipped
         self.data.ctrl[:] = applied
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        # mj_step leaves the poses (site_xpos, ...) at the state before its last integration; refresh them
+        # so info and the task-space quantities belong to the returned state.
+        mujoco.mj_kinematics(self.model, self.data)
         self._step_index += 1
         diverged = self._diverged()
         k = min(self._step_index, self.n_steps)

@@ -80,6 +80,8 @@ class Recorder:
         tf_period: simulation time between two ``/tf`` messages, s (0 = every step). The first and
             the last step are always written.
         chunk_size: uncompressed bytes per MCAP chunk; also the most a hard kill can lose.
+        attachments: further files to attach, name -> (media type, bytes) (e.g. the exact binary
+            models that ``replay --verify`` re-simulates).
 
     Raises:
         ValueError: for a negative tf_period or a non-positive chunk_size.
@@ -96,6 +98,7 @@ class Recorder:
         metadata: Mapping[str, Any],
         tf_period: float = 1 / 60,
         chunk_size: int = 256 * 1024,
+        attachments: Mapping[str, tuple[str, bytes]] = _EMPTY,
     ):
         if not tf_period >= 0:
             raise ValueError(f"tf_period must be >= 0 s, got {tf_period!r}")
@@ -118,7 +121,7 @@ class Recorder:
 
         self._file = open(self.path, "wb")  # closed by close()
         self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
-        self._write_run_records(run_metadata, model_xml.encode(), config_bytes)
+        self._write_run_records(run_metadata, model_xml.encode(), config_bytes, attachments)
         self._state_ch = self._channel(schemas.TOPIC_STATE, schemas.joint_state_schema())
         self._ref_ch = self._channel(schemas.TOPIC_REFERENCE, schemas.reference_schema())
         self._tf_ch = self._channel(schemas.TOPIC_TF, schemas.frame_transforms_schema())
@@ -133,13 +136,15 @@ class Recorder:
         self._last_tf_ns: int | None = None
 
     def _write_run_records(self, run_metadata: dict[str, str], model_xml: bytes,
-                           config: bytes) -> None:
+                           config: bytes, attachments: Mapping[str, tuple[str, bytes]]) -> None:
         """Writes the header, the run metadata and the attachments, and flushes them to disk."""
         self._writer.start(profile="", library=f"armbench {__version__}; {LIBRARY_IDENTIFIER}")
         self._writer.add_metadata(METADATA_RUN, run_metadata)
         created = time.time_ns()
         self._writer.add_attachment(created, 0, ATTACHMENT_MODEL, "application/xml", model_xml)
         self._writer.add_attachment(created, 0, ATTACHMENT_CONFIG, "application/json", config)
+        for name, (media_type, blob) in attachments.items():
+            self._writer.add_attachment(created, 0, name, media_type, bytes(blob))
         self._file.flush()
 
     def _channel(self, topic: str, schema: dict[str, Any]) -> int:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -11,11 +12,22 @@ import numpy as np
 
 from armbench.benchmarks.metrics import episode_metrics
 from armbench.envs.plant import model_from_bytes
-from armbench.record.reader import LogReadError, RunLog
+from armbench.record.errors import LogReadError
+from armbench.record.reader import RunLog
+from armbench.record.schemas import TOPIC_CONTROLLER as CONTROLLER
+from armbench.record.schemas import TOPIC_REFERENCE as REFERENCE
+from armbench.record.schemas import TOPIC_STATE as STATE
 
-STATE = "/armbench/state"
-REFERENCE = "/armbench/reference"
-CONTROLLER = "/armbench/controller"
+
+def settings(log: RunLog) -> dict[str, Any]:
+    """Returns the run's ``armbench`` metadata with the JSON-encoded values decoded (text stays text)."""
+    decoded: dict[str, Any] = {}
+    for key, value in log.run_metadata.items():
+        try:
+            decoded[key] = json.loads(value)
+        except json.JSONDecodeError:
+            decoded[key] = value
+    return decoded
 
 
 def _require(log: RunLog, topic: str) -> dict[str, np.ndarray]:
@@ -34,7 +46,7 @@ def log_metrics(log: RunLog) -> dict[str, float]:
         act_time = np.full(n, np.nan)
     model = plant_model(log)
     limit = np.abs(model.actuator_ctrlrange).max(axis=1)
-    period = float(log.run_metadata.get("control_period", np.nan))
+    period = float(settings(log).get("control_period", np.nan))
     return episode_metrics(
         state["t"][:n], state["q"][:n], state["qd"][:n], reference["q_ref"][:n], state["tau"][:n],
         limit, act_time[:n], period,
@@ -58,9 +70,10 @@ def plant_model(log: RunLog) -> mujoco.MjModel:
 
 def summary(log: RunLog) -> str:
     """Returns a human-readable summary: robot, controller, task, duration, outcome and metrics."""
-    meta = log.run_metadata
+    meta = settings(log)
     state = _require(log, STATE)
     outcome = log.outcome or {}
+    result = outcome.get("summary", {})
     lines = [
         f"log        {log.path}",
         f"robot      {meta.get('robot')}   joints {', '.join(meta.get('joints', []))}",
@@ -70,7 +83,7 @@ def summary(log: RunLog) -> str:
         f"duration   {state['t'][-1]:.4g} s logged ({len(state['t'])} steps) of {meta.get('duration')} s",
         f"outcome    {outcome.get('status', 'unknown (no outcome record)')}"
         + (f": {outcome['error']}" if outcome.get("error") else "")
-        + (f"; diverged: {outcome['reason']}" if outcome.get("diverged") else ""),
+        + (f"; diverged: {result.get('reason')}" if result.get("diverged") else ""),
     ]
     if log.truncated:
         lines.append("warning    the file was cut short (no footer); this is the readable prefix")
@@ -93,7 +106,7 @@ def plot(log: RunLog, path: str | Path) -> Path:
     n_samples = min(len(state["t"]), len(reference["t"]))
     t = state["t"][:n_samples]
     q, q_ref, tau = state["q"][:n_samples], reference["q_ref"][:n_samples], state["tau"][:n_samples]
-    meta = log.run_metadata
+    meta = settings(log)
     joints = meta.get("joints") or [f"joint {i}" for i in range(q.shape[1])]
     units = meta.get("joint_units") or ["rad"] * q.shape[1]
     figure, axes = plt.subplots(3, q.shape[1], figsize=(4 * q.shape[1], 7), sharex=True, squeeze=False)
@@ -136,7 +149,7 @@ def video(log: RunLog, path: str | Path, fps: int = 30, width: int = 640, height
     data = mujoco.MjData(model)
     frame_times = np.arange(state["t"][0], state["t"][-1] + 1e-12, 1.0 / fps)
     samples = np.searchsorted(state["t"], frame_times).clip(0, len(state["t"]) - 1)
-    camera = log.run_metadata.get("camera") or (0 if model.ncam else -1)
+    camera = settings(log).get("camera") or (0 if model.ncam else -1)
     frames = []
     with mujoco.Renderer(model, height, width) as renderer:
         for k in samples:
@@ -174,7 +187,7 @@ def verify(log: RunLog) -> Verification:
     config = RunConfig.from_dict(log.config)
     if "controller_model.mjb" not in log.attachments:
         raise LogReadError(f"{log.path}: no controller model attached; cannot re-simulate")
-    joints = log.run_metadata.get("joints") or []
+    joints = settings(log).get("joints") or []
     controller_model = RobotModel(model_from_bytes(log.attachments["controller_model.mjb"]), joints)
     result = run_episode(config, plant_model=plant_model(log), controller_model=controller_model)
     history = result.history

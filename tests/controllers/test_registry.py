@@ -50,11 +50,12 @@ def test_third_party_controller_plugs_in_through_the_entry_point_group(monkeypat
         "entry_points",
         lambda group=None, **kw: [entry_point] if group == base.ENTRY_POINT_GROUP else real(group=group, **kw),
     )
-    monkeypatch.delitem(base._REGISTRY, "constant_torque", raising=False)
-    assert "constant_torque" in controller_names()
-    controller = make_controller("constant_torque", ArmEnv("planar_2r"), gains={"torque": 1.5})
-    np.testing.assert_array_equal(controller.act({}), [1.5, 1.5])
-    base._REGISTRY.pop("constant_torque")
+    try:
+        assert "constant_torque" in controller_names()
+        controller = make_controller("constant_torque", ArmEnv("planar_2r"), gains={"torque": 1.5})
+        np.testing.assert_array_equal(controller.act({}), [1.5, 1.5])
+    finally:
+        base._REGISTRY.pop("constant_torque", None)
 
 
 def test_gains_are_robot_defaults_overridden_and_broadcast():

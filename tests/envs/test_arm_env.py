@@ -177,3 +177,16 @@ def test_payload_scenario_changes_the_plant_but_not_the_nominal_model():
     assert mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_BODY, "payload_link") >= 0
     assert mujoco.mj_name2id(env.nominal_model, mujoco.mjtObj.mjOBJ_BODY, "payload_link") < 0
     assert env.model.body("payload_link").mass[0] == pytest.approx(env.robot.payload.mass)
+
+
+def test_info_end_effector_position_belongs_to_the_returned_state():
+    """info["end_effector_position"] is the tip at the observed q (not one physics step stale)."""
+    from armbench.envs.kinematics import planar_2r
+
+    env = ArmEnv("planar_2r")
+    env.reset(seed=0)
+    for _ in range(5):
+        obs, _, _, _, info = env.step(np.array([20.0, 5.0]))
+    shoulder = env.data.body("upper_arm_link").xpos
+    np.testing.assert_allclose((info["end_effector_position"] - shoulder)[[0, 2]],
+                               planar_2r.forward_kinematics(obs["q"]), atol=1e-12)  # fmt: skip

@@ -1,0 +1,91 @@
+"""The armbench command line: listings, runs, errors, replay and a small suite."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from armbench.cli import main
+
+
+def run_cli(capsys, *args):
+    """Runs the command line in-process; returns (exit code, stdout, stderr)."""
+    code = main(list(args))
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_list_shows_robots_controllers_tasks_scenarios_and_suites(capsys):
+    code, out, _ = run_cli(capsys, "list")
+    assert code == 0
+    for word in ("planar_2r", "armbench/Planar2R-v0", "pd_gravity", "quintic", "circle", "payload", "default"):
+        assert word in out
+
+
+def test_run_json_prints_the_metrics(capsys):
+    code, out, _ = run_cli(capsys, "run", "planar_2r", "-c", "pd_gravity", "-t", "step", "--duration", "0.5",
+                           "--gain", "kp=80,15", "--json")  # fmt: skip
+    assert code == 0
+    result = json.loads(out)
+    assert result["config"]["gains"] == {"kp": [80.0, 15.0]}
+    assert result["steps"] == 500 and not result["diverged"]
+    assert {"rms_error", "max_error", "final_error", "rms_torque", "peak_torque", "act_time_mean"} <= set(result["metrics"])
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["run", "planar_3r", "-c", "pd"], "unknown robot 'planar_3r'; valid robots: planar_2r"),
+        (["run", "planar_2r", "-c", "lqr"], "unknown controller 'lqr'; valid controllers: pd"),
+        (["run", "planar_2r", "-c", "pd", "-t", "spiral"], "unknown task 'spiral'; valid tasks:"),
+        (["run", "planar_2r", "-c", "pd", "-s", "icy"], "unknown scenario 'icy'; valid scenarios: nominal"),
+        (["run", "planar_2r", "-c", "pd", "--gain", "ki=1"], "unknown gain(s) ['ki']"),
+        (["run", "planar_2r", "-c", "pd", "--gain", "kp"], "--gain 'kp' must look like key=value"),
+        (["replay", "missing.mcap"], "missing.mcap"),
+        (["bench", "--suite", "nope"], "unknown suite 'nope'; shipped suites: default"),
+    ],
+)
+def test_bad_input_is_one_clear_line_and_exit_code_2(capsys, tmp_path, monkeypatch, args, message):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run_cli(capsys, *args)
+    assert code == 2
+    assert message in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_run_log_replay_plot_video_and_verify(capsys, tmp_path):
+    log, plot, video = tmp_path / "run.mcap", tmp_path / "run.png", tmp_path / "run.gif"
+    assert run_cli(capsys, "run", "planar_2r", "-c", "pd_gravity", "-t", "circle", "--duration", "0.4",
+                   "-o", str(log))[0] == 0  # fmt: skip
+    code, out, _ = run_cli(capsys, "replay", str(log), "--plot", str(plot), "--video", str(video), "--verify")
+    assert code == 0
+    for text in ("robot      planar_2r", "controller pd_gravity", "task       circle", "rms_error", "verify: identical"):
+        assert text in out
+    assert plot.stat().st_size > 10_000 and video.stat().st_size > 10_000
+
+
+def test_bench_runs_a_suite_writes_the_report_and_skips_finished_episodes(capsys, tmp_path):
+    suite = tmp_path / "tiny.toml"
+    suite.write_text('name = "tiny"\nrobots = ["planar_2r"]\ntasks = ["step", "circle"]\nduration = 0.3\n'
+                     'controllers = [{name = "pd"}, {name = "pd_gravity", label = "PD+g"}]\n')  # fmt: skip
+    output = tmp_path / "results"
+    code, out, _ = run_cli(capsys, "bench", "--suite", str(suite), "--output", str(output), "--jobs", "2")
+    assert code == 0 and "4 episodes (0 diverged, 0 failed)" in out
+    rows = (output / "tiny.csv").read_text().splitlines()
+    assert len(rows) == 5 and rows[0].startswith("robot,controller,label,task,scenario,seed,rms_error")
+    assert "| planar_2r | nominal | circle | PD+g |" in (output / "tiny.md").read_text()
+    assert (output / "tiny_planar_2r.png").exists()
+    # A second run finds every episode done and appends nothing.
+    run_cli(capsys, "bench", "--suite", str(suite), "--output", str(output), "--jobs", "1", "--no-progress")
+    assert len((output / "tiny.csv").read_text().splitlines()) == 5
+
+
+def test_console_script_answers():
+    """The installed `armbench` script runs the CLI (skipped when armbench is not pip-installed here)."""
+    script = Path(sys.executable).parent / "armbench"
+    if not script.exists():
+        pytest.skip("armbench is not installed in this interpreter's environment")
+    result = subprocess.run([str(script), "list"], capture_output=True, text=True)
+    assert result.returncode == 0 and "planar_2r" in result.stdout
