@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -16,10 +17,10 @@ from armbench.envs.robots import get_robot
 from armbench.envs.scenarios import PRISMATIC_NOISE_RATIO, Scenario, get_scenario
 from armbench.envs.tasks import Reference, Task, make_task
 
-_DIVERGENCE_WARNINGS = (
-    mujoco.mjtWarning.mjWARN_BADQACC,
-    mujoco.mjtWarning.mjWARN_BADQPOS,
-    mujoco.mjtWarning.mjWARN_BADQVEL,
+# MuJoCo's own divergence checks (|value| > 1e10 or NaN). Automatic reset is disabled in the plant
+# (armbench.envs.plant), so a diverged state also stays visible as non-finite numbers.
+_DIVERGENCE_WARNINGS = np.array(
+    [int(w) for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)]
 )
 
 
@@ -167,6 +168,7 @@ class ArmEnv(MujocoEnv):
         """Returns float64 bounds from the actuators' ctrlrange (the plant computes in float64)."""
         low, high = self.model.actuator_ctrlrange.copy().T
         self.action_space = spaces.Box(low=low, high=high, dtype=np.float64)
+        self._action_low, self._action_high = low, high
         return self.action_space
 
     def _bind_joints(self) -> None:
@@ -254,10 +256,10 @@ class ArmEnv(MujocoEnv):
 
     def _diverged(self) -> bool:
         """Returns True when the state is non-finite or MuJoCo flagged bad accelerations or state."""
-        if not (np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all()):
+        # One reduction per array: a sum is non-finite exactly when an entry is (or the state is huge).
+        if not (math.isfinite(self.data.qpos.sum()) and math.isfinite(self.data.qvel.sum())):
             return True
-        warnings = self.data.warning.number
-        return any(warnings[w] for w in _DIVERGENCE_WARNINGS)
+        return bool(self.data.warning.number[_DIVERGENCE_WARNINGS].any())
 
     def _get_obs(self) -> dict[str, np.ndarray]:
         """Returns the measured state and the reference at the current control instant."""
@@ -288,7 +290,7 @@ class ArmEnv(MujocoEnv):
 
     def clip_action(self, tau: np.ndarray) -> np.ndarray:
         """Returns the torque the actuators apply for a command: clipped to their limits."""
-        return np.clip(tau, self.action_space.low, self.action_space.high)
+        return np.minimum(np.maximum(tau, self._action_low), self._action_high)
 
     @property
     def torque_limit(self) -> np.ndarray:
