@@ -12,6 +12,8 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from armbench.controllers.regressor import BODY_PARAMETERS, body_parameters, body_wrench_operator
+
 
 class RobotModel:
     """Rigid-body dynamics M(q) qdd + C(q, qd) qd + g(q) = tau of a serial robot.
@@ -46,7 +48,12 @@ class RobotModel:
         self._mass_matrix = np.zeros((self.model.nv, self.model.nv))
         self._gravity = np.zeros(self.model.nv)
         self._rne_result = np.zeros(self.model.nv)
-        self._qvel = np.zeros(self.model.nv)
+        # Bodies that move with the joints (weldid 0 = rigidly attached to the world).
+        self._bodies = np.flatnonzero(self.model.body_weldid != 0)
+        nb, nv = len(self._bodies), self.model.nv
+        self._jac_p, self._jac_r = np.zeros((nb, 3, nv)), np.zeros((nb, 3, nv))
+        self._jac_dot_p, self._jac_dot_r = np.zeros((nb, 3, nv)), np.zeros((nb, 3, nv))
+        self._rotation = np.zeros((nb, 3, 3))
 
     # -- configuration-dependent terms -----------------------------------------------------------
 
@@ -62,6 +69,7 @@ class RobotModel:
         mujoco.mj_fullM(self.model, data, self._mass_matrix)
         self._gravity[:] = self._velocity_product(np.zeros(self.model.nv))
         self._cached_q = np.array(q, dtype=float)
+        self._jacobians_valid = False
 
     def _velocity_product(self, qvel: np.ndarray) -> np.ndarray:
         """Returns MuJoCo's bias c(q, qvel) + g(q) (RNE with zero acceleration) at the cached q."""
@@ -114,6 +122,72 @@ class RobotModel:
         """Returns M(q) qdd + C(q, qd) qd + g(q), shape (n,)."""
         self._at(q)
         return self._mass_matrix[np.ix_(self._dof_index, self._dof_index)] @ qdd + self._velocity_product(qd)
+
+    # -- linear parameterization (Slotine-Li) ---------------------------------------------------
+
+    def parameters(self) -> np.ndarray:
+        """Returns theta: per moving body (m, m c, I_O) in its frame (see ``regressor``), then armatures."""
+        inertial = body_parameters(self.model, self._bodies).ravel()
+        return np.concatenate([inertial, self.model.dof_armature[self._dof_index]])
+
+    def parameter_names(self) -> list[str]:
+        """Returns a name per entry of ``parameters()`` (``<body>.<parameter>``, ``<joint>.armature``)."""
+        names = [
+            f"{mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, body)}.{parameter}"
+            for body in self._bodies
+            for parameter in BODY_PARAMETERS
+        ]
+        return names + [f"{joint}.armature" for joint in self.joints]
+
+    def regressor(self, q: np.ndarray, qd: np.ndarray, qd_r: np.ndarray, qdd_r: np.ndarray) -> np.ndarray:
+        """Returns Y with Y(q, qd, qd_r, qdd_r) theta = M(q) qdd_r + C(q, qd) qd_r + g(q), shape (n, p).
+
+        C is the Christoffel form, obtained like ``coriolis`` by polarization of the velocity-product
+        regressor: Y = Y_rne(q, 0, qdd_r) + [Y_rne(q, qd + qd_r, 0) - Y_rne(q, qd - qd_r, 0)] / 4.
+
+        Args:
+            q, qd: joint positions and velocities, shape (n,).
+            qd_r, qdd_r: reference velocity and acceleration (e.g. qd_ref + Lambda e), shape (n,).
+        """
+        self._at(q)
+        self._ensure_jacobians()
+        zero = np.zeros(self.model.nv)
+        inertial = self._rne_regressor(zero, qdd_r, velocity_terms=False)
+        plus = self._rne_regressor(qd + qd_r, zero)
+        minus = self._rne_regressor(qd - qd_r, zero)
+        return inertial + 0.25 * (plus - minus)
+
+    def _ensure_jacobians(self) -> None:
+        """Fills the body-origin Jacobians and rotations at the cached q."""
+        if self._jacobians_valid:
+            return
+        for row, body in enumerate(self._bodies):
+            mujoco.mj_jacBody(self.model, self.data, self._jac_p[row], self._jac_r[row], body)
+        self._rotation[:] = self.data.xmat[self._bodies].reshape(-1, 3, 3)
+        self._jacobians_valid = True
+
+    def _rne_regressor(self, qvel: np.ndarray, qacc: np.ndarray, velocity_terms: bool = True) -> np.ndarray:
+        """Returns Y_rne with Y_rne theta = M qacc + c(q, qvel) + g at the cached q, shape (n, p)."""
+        jac_p, jac_r, rotation = self._jac_p, self._jac_r, self._rotation
+        omega = jac_r @ qvel
+        alpha = jac_r @ qacc
+        accel = jac_p @ qacc - self.model.opt.gravity
+        if velocity_terms:
+            self.data.qvel[self._dof_index] = qvel
+            mujoco.mj_comVel(self.model, self.data)
+            for row, body in enumerate(self._bodies):
+                point = self.data.xpos[body]
+                mujoco.mj_jacDot(self.model, self.data, self._jac_dot_p[row], self._jac_dot_r[row], point, body)
+            alpha = alpha + self._jac_dot_r @ qvel
+            accel = accel + self._jac_dot_p @ qvel
+        to_body = lambda vectors: np.einsum("bji,bj->bi", rotation, vectors)  # noqa: E731  R^T v
+        a_f, a_n = body_wrench_operator(to_body(omega), to_body(alpha), to_body(accel))
+        per_body = np.einsum("bji,bjk,bkl->ibl", jac_p, rotation, a_f) + np.einsum(
+            "bji,bjk,bkl->ibl", jac_r, rotation, a_n
+        )
+        armature = np.diag(qacc)
+        full = np.concatenate([per_body.reshape(self.model.nv, -1), armature[:, self._dof_index]], axis=1)
+        return full[self._dof_index]
 
     # -- mismatch studies ------------------------------------------------------------------------
 

@@ -1,0 +1,76 @@
+"""The rigid-body dynamics regressor: generalized forces linear in the standard inertial parameters.
+
+Each moving body b contributes 10 parameters, expressed in its body frame about the body frame origin O:
+    theta_b = (m, m c_x, m c_y, m c_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz)
+with c the centre of mass and I_O = I_com + m (|c|^2 1 - c c^T). Each degree of freedom adds its rotor
+armature. With the body's angular velocity w, angular acceleration al and the acceleration of O, a (all in
+the body frame, gravity entering as a = a_O - g), Newton-Euler gives the wrench at O:
+    f = m a + al x (m c) + w x (w x (m c))
+    n = I_O al + w x (I_O w) + (m c) x a
+which is A(w, al, a) theta_b, and its generalized force is J_p^T R f + J_r^T R n (J_p, J_r the world-frame
+Jacobians of O, R the body-to-world rotation).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+BODY_PARAMETERS = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz")
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    """Returns the cross-product matrices [v]x of vectors v, shape (..., 3) -> (..., 3, 3)."""
+    zero = np.zeros(v.shape[:-1])
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    return np.stack(
+        [np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1), np.stack([-y, x, zero], -1)], -2
+    )
+
+
+def _inertia_operator(w: np.ndarray) -> np.ndarray:
+    """Returns L(w) with I w = L(w) (Ixx, Ixy, Ixz, Iyy, Iyz, Izz), shape (..., 3) -> (..., 3, 6)."""
+    zero = np.zeros(w.shape[:-1])
+    x, y, z = w[..., 0], w[..., 1], w[..., 2]
+    return np.stack(
+        [
+            np.stack([x, y, z, zero, zero, zero], -1),
+            np.stack([zero, x, zero, y, z, zero], -1),
+            np.stack([zero, zero, x, zero, y, z], -1),
+        ],
+        -2,
+    )
+
+
+def body_wrench_operator(w: np.ndarray, al: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Returns (A_f, A_n), shapes (nb, 3, 10): force and moment at O as linear maps of theta_b.
+
+    Args:
+        w, al, a: angular velocity, angular acceleration and acceleration of O minus gravity, each in the
+            body frame, shape (nb, 3).
+    """
+    nb = w.shape[0]
+    skew_w = _skew(w)
+    a_f = np.zeros((nb, 3, 10))
+    a_f[:, :, 0] = a
+    a_f[:, :, 1:4] = _skew(al) + skew_w @ skew_w
+    a_n = np.zeros((nb, 3, 10))
+    a_n[:, :, 1:4] = -_skew(a)
+    a_n[:, :, 4:] = _inertia_operator(al) + skew_w @ _inertia_operator(w)
+    return a_f, a_n
+
+
+def body_parameters(model: mujoco.MjModel, bodies: np.ndarray) -> np.ndarray:
+    """Returns theta_b of each body, shape (nb, 10), from MuJoCo's mass, centre of mass and principal inertia."""
+    theta = np.zeros((len(bodies), 10))
+    rotation = np.zeros(9)
+    for row, body in enumerate(bodies):
+        mass = model.body_mass[body]
+        com = model.body_ipos[body]
+        mujoco.mju_quat2Mat(rotation, model.body_iquat[body])
+        frame = rotation.reshape(3, 3)
+        inertia = frame @ np.diag(model.body_inertia[body]) @ frame.T + mass * (com @ com * np.eye(3) - np.outer(com, com))
+        theta[row, 0] = mass
+        theta[row, 1:4] = mass * com
+        theta[row, 4:] = inertia[[0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]]
+    return theta
