@@ -23,9 +23,9 @@ class HeldWrench(NamedTuple):
     """What a held robot does to its holder.
 
     Attributes:
-        wrench: (Fx, Fy, Fz, Mx, My, Mz) the robot exerts on the holder, in the world frame, with the
-            moment about the held site, shape (6,), N and N m. Components the robot cannot transmit
-            (e.g. out of the plane of a planar robot) are 0.
+        wrench: (Fx, Fy, Fz, Mx, My, Mz) the robot exerts on the holder, in the world frame, with
+            the moment about the held site, shape (6,), N and N m. Components the robot cannot
+            transmit (e.g. out of the plane of a planar robot) are 0.
         site_offset: distance the held site moved from its commanded pose while settling, m (the
             compliance of the soft weld; about 1e-9 m for tens of newtons).
         max_speed: largest |qvel| at the end of the settling time, rad/s or m/s (close to 0 when
@@ -52,6 +52,11 @@ def holding_wrench(
     weld between the two (solref = 2 timesteps, solimp d = 0.9999). Starting at rest at `qpos`, the
     copy is stepped for `settle_time` with `ctrl` held, then the weld's generalized force
     J_weld^T f_weld is mapped to a wrench at `site` by least squares on the site Jacobian.
+
+    The wrench is unique when the held robot is statically determinate: its mobility equals the
+    number of wrench components it can transmit (3 for a planar robot with 3 degrees of freedom such
+    as the 3-RRR, 6 for a spatial 6-axis arm). A planar 2R arm held by a weld, for instance, is
+    statically indeterminate and the split between force and moment is MuJoCo's regularised one.
 
     Args:
         spec: the robot model, as an `MjSpec` (left unchanged) or the path of its MJCF file.
@@ -87,7 +92,10 @@ def holding_wrench(
     held = spec.copy()
     held.worldbody.add_site(name=_HOLDER_SITE, pos=held_pos, quat=held_quat)
     weld = held.add_equality(
-        type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_SITE, name1=site, name2=_HOLDER_SITE
+        type=mujoco.mjtEq.mjEQ_WELD,
+        objtype=mujoco.mjtObj.mjOBJ_SITE,
+        name1=site,
+        name2=_HOLDER_SITE,
     )
     weld.solref = [2 * held.option.timestep, 1.0]
     weld.solimp = list(_HOLD_SOLIMP)

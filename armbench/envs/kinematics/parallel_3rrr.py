@@ -8,9 +8,9 @@ Conventions:
 
 - A platform pose is `(x, y, phi)`: the position of P (the platform centroid, the `end_effector`
   site) in m, and the platform angle in rad (0 when edge C1-C2 is parallel to +x).
-- Leg i is A_i-B_i-C_i. `theta_a[i]` is the absolute angle of link A_iB_i from +x; `theta_b[i]` is the
-  angle of link B_iC_i relative to link A_iB_i; `theta_c[i]` is the platform angle relative to link
-  B_iC_i, so that `phi = theta_a[i] + theta_b[i] + theta_c[i]` (mod 2 pi).
+- Leg i is A_i-B_i-C_i. `theta_a[i]` is the absolute angle of link A_iB_i from +x; `theta_b[i]`
+  is the angle of link B_iC_i relative to link A_iB_i; `theta_c[i]` is the platform angle relative
+  to link B_iC_i, so that `phi = theta_a[i] + theta_b[i] + theta_c[i]` (mod 2 pi).
 - A working mode is one sign pattern of `theta_b`, written as three letters, `p` for
   `theta_b[i] > 0` and `m` for `theta_b[i] < 0`: `"mmm"` is Weihmann's mode (d).
 - The 3-RPRR has a prismatic joint D_i along link A_iB_i; its coordinate `extension[i]` (m) is the
@@ -36,9 +36,7 @@ BASE_SIDE = 0.5
 PLATFORM_SIDE = 0.2
 """Side of the equilateral platform triangle C1C2C3, m (Weihmann Table 7.2)."""
 
-BASE_POINTS = np.array(
-    [[0.0, 0.0], [BASE_SIDE, 0.0], [BASE_SIDE / 2, BASE_SIDE * np.sqrt(3) / 2]]
-)
+BASE_POINTS = np.array([[0.0, 0.0], [BASE_SIDE, 0.0], [BASE_SIDE / 2, BASE_SIDE * np.sqrt(3) / 2]])
 """Base joints A1, A2, A3 in the world frame, shape (3, 2), m."""
 
 _CIRCUMRADIUS = PLATFORM_SIDE / np.sqrt(3)
@@ -49,7 +47,7 @@ PLATFORM_POINTS = np.array(
         [0.0, _CIRCUMRADIUS],
     ]
 )
-"""Platform joints C1, C2, C3 relative to P in the platform frame, shape (3, 2), m (eqs. 7.5-7.10)."""
+"""Platform joints C1, C2, C3 relative to P, platform frame, shape (3, 2), m (eqs. 7.5-7.10)."""
 
 HOME_POSE = np.array([BASE_SIDE / 2, BASE_SIDE * np.sqrt(3) / 6, 0.0])
 """Home pose (x, y, phi): P at the base centroid (0.25, 0.1443376) m, phi = 0 (Weihmann §7.1.2)."""
@@ -139,7 +137,7 @@ def mode_signs(mode: str) -> np.ndarray:
 
 
 def mode_of(theta_b: np.ndarray) -> str:
-    """Returns the working mode ("p"/"m" letters) of the middle-joint angles theta_b, shape (3,), rad.
+    """Returns the working mode ("p"/"m" letters) of middle-joint angles theta_b, shape (3,), rad.
 
     The sign is that of sin(theta_b), so angles that have wound past +-pi are classified correctly.
     """
@@ -291,9 +289,14 @@ def forward_kinematics(
     """Returns the platform pose for given actuated coordinates, in the requested working mode.
 
     Newton's method on the three closure equations |C_i(pose) - B_i|^2 = L2^2 starts from `guess`.
-    If it does not converge, or converges to a pose whose theta_b signs are not `mode` (another
-    assembly), it restarts from 24 poses spread over the platform angle and returns, among the
-    solutions in `mode`, the one nearest to `guess`.
+    If it does not converge, or converges to a pose whose theta_b signs are not `mode`, it restarts
+    from 24 poses spread over the platform angle and returns, among the solutions in `mode`, the one
+    nearest to `guess`.
+
+    The actuated angles have up to six assemblies, and more than one may share the theta_b signs
+    of `mode`; near a type-II singularity two of them meet. To follow a moving platform, pass the
+    previous pose as `guess` at a rate that keeps it close. (In simulation, `pose_from_qpos` gives
+    the platform pose exactly from the tree's own joints.)
 
     Args:
         theta_a: base joint angles, shape (3,), rad.
@@ -327,7 +330,9 @@ def forward_kinematics(
             f"No platform pose in mode {mode!r} closes the loops for theta_a {theta_a.tolist()} "
             f"(extension {extension}, guess {guess.tolist()})"
         )
-    distances = [np.linalg.norm(np.r_[c[:2] - guess[:2], _wrap(c[2] - guess[2])]) for c in candidates]
+    distances = [
+        np.linalg.norm(np.r_[c[:2] - guess[:2], _wrap(c[2] - guess[2])]) for c in candidates
+    ]
     return candidates[int(np.argmin(distances))]
 
 
