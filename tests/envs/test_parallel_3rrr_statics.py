@@ -1,0 +1,190 @@
+"""Wrenches on a holder, measured in MuJoCo: Weihmann's tables, closed-form statics, a 3R arm."""
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from armbench.envs.kinematics import parallel_3rrr as kin
+from armbench.envs.statics import holding_wrench
+
+FOLDER = Path(__file__).resolve().parents[2] / "armbench" / "assets" / "parallel_3rrr"
+
+# Weihmann (2011) at P = (0.25, 0.1443376), phi = 0: joint angles in rad, L_D in m, torques in N m.
+TABLE_7_3 = {
+    "theta_a": [1.646562703315009, 1.495029948068421, -2.693760265245804],
+    "theta_b": [-2.245927855454739, 2.245927862776900, 2.245927868024713],
+    "tau_a": [-0.488057119670404, -3.711942994239819, 4.200000000000000],
+}
+TABLE_7_5 = {
+    "theta_a": [1.646562719017105, -2.542227492048613, -0.447832435006756],
+    "theta_b": [-2.245927853883688, -2.245927865526405, -2.245927852820287],
+    "tau_a": [-4.200000000000000, 0.000010209010667, 4.199989914909156],
+    "tau_b": [4.199994917163965, -4.199999696686091, 4.199983646598804],
+    "theta_f": -0.299561902387001,
+}
+TABLE_7_6 = {
+    "theta_a": [1.851349051593977, -2.541118135578392, -0.491959701017541],
+    "theta_b": [-2.143257871317729, -2.245259470392631, -2.273149713995171],
+    "extension": [-0.049976006352565, -0.000277496680509, 0.011016339683636],
+    "tau_a": [-4.199993128207743, -0.000218715086566, 4.199755257923403],
+}
+
+# A planar 3R arm (the thesis's RRR of §4.2.2 in miniature): 0.3 m, 0.2 m, then the tool 0.1 m on.
+THREE_LINK_ARM = """
+<mujoco model="three_link_arm">
+  <option timestep="0.001"/>
+  <worldbody>
+    <body name="upper_link">
+      <joint name="shoulder_joint" axis="0 0 1"/>
+      <inertial pos="0.15 0 0" mass="1" diaginertia="1e-3 1e-2 1e-2"/>
+      <body name="fore_link" pos="0.3 0 0">
+        <joint name="elbow_joint" axis="0 0 1"/>
+        <inertial pos="0.1 0 0" mass="0.5" diaginertia="1e-3 5e-3 5e-3"/>
+        <body name="hand_link" pos="0.2 0 0">
+          <joint name="wrist_joint" axis="0 0 1"/>
+          <inertial pos="0.05 0 0" mass="0.2" diaginertia="1e-4 5e-4 5e-4"/>
+          <site name="end_effector" pos="0.1 0 0"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="shoulder" joint="shoulder_joint" gear="1" ctrlrange="-10 10"/>
+    <motor name="elbow" joint="elbow_joint" gear="1" ctrlrange="-10 10"/>
+    <motor name="wrist" joint="wrist_joint" gear="1" ctrlrange="-10 10"/>
+  </actuator>
+</mujoco>
+"""
+
+
+def qpos_3rrr(table: dict) -> np.ndarray:
+    """Returns the 3-RRR tree qpos of a table's posture (theta_c1 from phi = 0)."""
+    a, b = table["theta_a"], table["theta_b"]
+    return np.array([a[0], b[0], -a[0] - b[0], a[1], b[1], a[2], b[2]])
+
+
+def test_table_7_3_torques_push_the_held_platform_with_46_46_n_along_x():
+    """Weihmann §7.1.2: F = (46.46, 0) N and Mz = 0, from tau_A alone, on the held platform.
+
+    The best fitness 2.152336 = 100 / F fixes F = 46.46114 N to +-1e-5 N; the soft weld lets the
+    platform yield 2e-9 m, which changes F by < 1e-6 N, so 2e-4 N is ample. Fy, Mz: the posture
+    closes to 3e-9 m, worth ~1e-6 N.
+    """
+    held = holding_wrench(FOLDER / "parallel_3rrr.xml", qpos_3rrr(TABLE_7_3), TABLE_7_3["tau_a"])
+    fx, fy, mz = held.wrench[[0, 1, 5]]
+    np.testing.assert_allclose(fx, 100 / 2.152336, atol=2e-4, err_msg="Fx")
+    np.testing.assert_allclose([fy, mz], 0.0, atol=1e-5, err_msg="Fy, Mz")
+    np.testing.assert_allclose(held.wrench[2:5], 0.0, atol=1e-12, err_msg="no out-of-plane wrench")
+    assert held.max_speed < 1e-9 and held.site_offset < 1e-8, held
+
+
+def test_table_7_5_torques_with_b_actuators_give_90_86_n_along_minus_0_2996_rad():
+    """Weihmann §7.1.4: F_app = 90.86 N along theta_F = -0.2996 rad, F_para = 0, Mz = 0.
+
+    F_app is printed to 0.01 N. The printed theta_F and the direction of the force of the printed
+    torques differ by 1.2e-4 rad (the optimiser's tolerance), i.e. F_para = -0.011 N: 0.02 N.
+    """
+    ctrl = np.r_[TABLE_7_5["tau_a"], TABLE_7_5["tau_b"]]
+    held = holding_wrench(FOLDER / "parallel_3rrr_b_actuated.xml", qpos_3rrr(TABLE_7_5), ctrl)
+    fx, fy, mz = held.wrench[[0, 1, 5]]
+    theta_f = TABLE_7_5["theta_f"]
+    np.testing.assert_allclose(
+        fx * np.cos(theta_f) + fy * np.sin(theta_f), 90.86, atol=5e-3, err_msg="F_app"
+    )
+    np.testing.assert_allclose(
+        -fx * np.sin(theta_f) + fy * np.cos(theta_f), 0.0, atol=2e-2, err_msg="F_para"
+    )
+    np.testing.assert_allclose(mz, 0.0, atol=1e-4, err_msg="Mz")
+    assert held.max_speed < 1e-9, held
+
+
+def test_table_7_6_3rprr_pushes_with_56_15_n_and_its_sliders_hold_the_required_forces():
+    """Weihmann §7.1.5: tau_A of Table 7.6 give Fx = 56.15 N; D1 must carry -18.04 N.
+
+    The sliders get the forces the closed-form statics asks for; if those were wrong by a few mN
+    the 1 kg sliders would be moving at > 1e-4 m/s after 50 ms. Fx, Fy: printed to 0.01 N, and the
+    posture closes only to 2e-6 m (Fy = 3 mN).
+    """
+    extension = TABLE_7_6["extension"]
+    required = kin.statics(
+        kin.HOME_POSE, TABLE_7_6["theta_a"], TABLE_7_6["tau_a"], extension=extension
+    )
+    np.testing.assert_allclose(required.prismatic_forces[0], -18.04, atol=5e-3, err_msg="F_D1")
+    a, b = TABLE_7_6["theta_a"], TABLE_7_6["theta_b"]
+    qpos = np.array(
+        [a[0], extension[0], b[0], -a[0] - b[0], a[1], extension[1], b[1], a[2], extension[2], b[2]]
+    )
+    ctrl = np.r_[TABLE_7_6["tau_a"], required.prismatic_forces]
+    held = holding_wrench(FOLDER / "parallel_3rprr.xml", qpos, ctrl)
+    np.testing.assert_allclose(held.wrench[0], 56.15, atol=1e-2, err_msg="Fx")
+    np.testing.assert_allclose(held.wrench[[1, 5]], 0.0, atol=5e-3, err_msg="Fy, Mz")
+    assert held.max_speed < 1e-4, f"sliders not in equilibrium: {held}"
+
+
+@pytest.mark.parametrize(
+    "name, b_actuated, rprr",
+    [
+        ("parallel_3rrr.xml", False, False),
+        ("parallel_3rrr_b_actuated.xml", True, False),
+        ("parallel_3rprr.xml", False, True),
+    ],
+)
+def test_held_wrench_matches_the_closed_form_leg_statics(name, b_actuated, rprr):
+    """At random postures, modes and torques, MuJoCo's weld force equals the closed-form statics.
+
+    The two are independent (MuJoCo's constraint solver versus each leg's 2x2 moment balance);
+    the weld yields ~1e-9 m under these loads, so they agree to 1e-5 N on forces of ~10-100 N.
+    """
+    rng = np.random.default_rng(8)
+    for mode in ["mmm", "mpp", "pmm"]:
+        pose = kin.HOME_POSE + rng.uniform([-0.03, -0.03, -0.3], [0.03, 0.03, 0.3])
+        extension = rng.uniform(-0.04, 0.04, 3) if rprr else None
+        legs = kin.inverse_kinematics(pose, mode, extension)
+        tau_a = rng.uniform(-4.2, 4.2, 3)
+        tau_b = rng.uniform(-4.2, 4.2, 3) if b_actuated else None
+        expected = kin.statics(pose, legs.theta_a, tau_a, tau_b, extension)
+        if rprr:
+            qpos = kin.qpos_from_pose_3rprr(pose, mode, extension)
+            ctrl = np.r_[tau_a, expected.prismatic_forces]
+        else:
+            qpos = kin.qpos_from_pose(pose, mode)
+            ctrl = tau_a if tau_b is None else np.r_[tau_a, tau_b]
+        held = holding_wrench(FOLDER / name, qpos, ctrl)
+        np.testing.assert_allclose(
+            held.wrench[[0, 1, 5]],
+            expected.wrench,
+            atol=1e-5,
+            err_msg=f"{name}, mode {mode}, pose {pose}",
+        )
+
+
+def test_held_wrench_of_a_serial_arm_solves_weihmanns_rrr_statics():
+    """The same measurement on a 3R arm's tool: tau = J^T (Fx, Fy, Mz), Weihmann eqs. B.6 and D.40.
+
+    J = [[-Y_P, Y_B - Y_P, Y_C - Y_P], [X_P, X_P - X_B, X_P - X_C], [1, 1, 1]] with the joints A, B,
+    C and the tool point P in the base frame. Exact statics: only the weld's ~1e-9 m yield differs.
+    """
+    spec = mujoco.MjSpec.from_string(THREE_LINK_ARM)
+    q, tau = np.array([0.4, 1.1, -0.7]), np.array([2.0, -1.5, 0.5])
+    angles = np.cumsum(q)
+    steps = [
+        [length * np.cos(a), length * np.sin(a)]
+        for length, a in zip([0.3, 0.2, 0.1], angles, strict=True)
+    ]
+    points = np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
+    joints, tool = points[:3], points[3]
+    jacobian = np.vstack([-(tool[1] - joints[:, 1]), tool[0] - joints[:, 0], np.ones(3)])
+    held = holding_wrench(spec, q, tau)
+    np.testing.assert_allclose(held.wrench[[0, 1, 5]], np.linalg.solve(jacobian.T, tau), atol=1e-6)
+    np.testing.assert_allclose(held.wrench[2:5], 0.0, atol=1e-9)
+
+
+def test_holding_wrench_refuses_wrong_sizes_and_unknown_sites():
+    """Errors name the expected sizes and list the model's sites."""
+    spec = mujoco.MjSpec.from_string(THREE_LINK_ARM)
+    with pytest.raises(ValueError, match=r"qpos of shape \(3,\)"):
+        holding_wrench(spec, np.zeros(2), np.zeros(3))
+    with pytest.raises(ValueError, match="end_effector"):
+        holding_wrench(spec, np.zeros(3), np.zeros(3), site="tool")
