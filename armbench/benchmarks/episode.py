@@ -158,7 +158,7 @@ def controller_model_for(env: ArmEnv, config: RunConfig) -> RobotModel:
     """Returns the controller's belief: the nominal robot, perturbed when the scenario says so."""
     error = env.scenario.model_error
     if not error:
-        return RobotModel(env.nominal_model, env.joint_names)
+        return env.robot_model()
     rng = np.random.default_rng([config.seed, _MODEL_ERROR_STREAM])
     return RobotModel.perturbed(env.nominal_model, env.joint_names, error, rng)
 

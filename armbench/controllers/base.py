@@ -9,6 +9,7 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
+from armbench.controllers.gains import GainContext
 from armbench.controllers.robot_model import RobotModel
 
 ENTRY_POINT_GROUP = "armbench.controllers"
@@ -148,10 +149,24 @@ def make_controller(
     """
     env = getattr(robot, "unwrapped", robot)
     cls = get_controller_class(name)
-    resolved = resolve_gains(cls, env.n_joints, env.robot.default_gains.get(name), gains)
-    controller = cls(**resolved)
-    controller.reset(
-        model if model is not None else RobotModel(env.nominal_model, env.joint_names),
-        period if period is not None else env.control_period,
-    )
+    period = period if period is not None else env.control_period
+    nominal = env.robot_model()
+    defaults = dict(designed_gains(cls, env, nominal, period))
+    defaults.update(env.robot.default_gains.get(name, {}))
+    controller = cls(**resolve_gains(cls, env.n_joints, defaults, gains))
+    controller.reset(model if model is not None else nominal, period)
     return controller
+
+
+def designed_gains(cls: type, env: Any, nominal: RobotModel, period: float) -> dict[str, Any]:
+    """Returns the gains a law designs for the env's robot (empty if the law has no ``design_gains``)."""
+    design = getattr(cls, "design_gains", None)
+    if design is None:
+        return {}
+    context = GainContext(
+        inertia=np.diag(nominal.mass_matrix(env.home_configuration)).copy(),
+        bandwidth=env.robot.bandwidth,
+        control_period=period,
+        torque_limit=env.torque_limit,
+    )
+    return design(context)

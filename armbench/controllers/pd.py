@@ -1,4 +1,7 @@
-"""Independent-joint PD and PD plus gravity compensation (Sasaki 1997, Table 2.1; Takegaki & Arimoto 1981)."""
+"""Independent-joint laws of Sasaki (1997) Table 2.1: PD, P + velocity feedback, PID, PD + gravity (at q or q_d).
+
+Sign convention everywhere: e = q_ref - q, de = qd_ref - qd.
+"""
 
 from __future__ import annotations
 
@@ -8,13 +11,14 @@ from typing import Any, ClassVar
 import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
+from armbench.controllers.gains import GainContext, pd_gains
 from armbench.controllers.robot_model import RobotModel
 
 
 @register_controller("pd")
 @dataclass
 class PD:
-    """tau = Kp e + Kd de, with e = q_ref - q and de = qd_ref - qd; no model of the robot.
+    """tau = Kp e + Kd de (Table 2.1 #1); no model of the robot.
 
     Under gravity a PD regulator settles with a steady-state error of about Kp^-1 g(q).
 
@@ -29,22 +33,86 @@ class PD:
     kp: Any = 100.0
     kd: Any = 10.0
 
+    @classmethod
+    def design_gains(cls, context: GainContext) -> dict[str, Any]:
+        """Returns a critically damped joint loop at the robot's bandwidth (kp = m w^2, kd = 2 m w)."""
+        return pd_gains(context)
+
     def reset(self, model: RobotModel, period: float) -> None:
         """PD keeps no state."""
 
+    def feedback(self, obs: Observation) -> np.ndarray:
+        """Returns the PD term Kp e + Kd de."""
+        return self.kp * (obs["q_ref"] - obs["q"]) + self.kd * (obs["qd_ref"] - obs["qd"])
+
     def act(self, obs: Observation) -> np.ndarray:
         """Returns Kp e + Kd de."""
-        return self.kp * (obs["q_ref"] - obs["q"]) + self.kd * (obs["qd_ref"] - obs["qd"])
+        return self.feedback(obs)
 
     def signals(self) -> dict[str, Any]:
         """PD has no internal signals beyond the logged state and reference."""
         return {}
 
 
+@register_controller("p_velocity")
+@dataclass
+class PVelocityFeedback(PD):
+    """tau = Kp e - Kd qd (Table 2.1 #2): the damping acts on the velocity, not on the velocity error."""
+
+    description: ClassVar[str] = "P with velocity feedback, no model"
+
+    def act(self, obs: Observation) -> np.ndarray:
+        """Returns Kp e - Kd qd."""
+        return self.kp * (obs["q_ref"] - obs["q"]) - self.kd * obs["qd"]
+
+
+@register_controller("pid")
+@dataclass
+class PID(PD):
+    """tau = Kp e + Kd de + Ki integral(e) (Table 2.1 #3), with conditional-integration anti-windup.
+
+    The integrator holds while the last command exceeded a torque limit and e would push it further, so a
+    saturated joint does not wind up. The integral is the Euler sum of e over the control periods.
+
+    Attributes:
+        ki: integral gains, shape (n,), N m/(rad s) (N/(m s)).
+    """
+
+    description: ClassVar[str] = "PID with anti-windup (conditional integration), no model"
+    per_joint: ClassVar[tuple[str, ...]] = ("kp", "kd", "ki")
+    ki: Any = 0.0
+
+    @classmethod
+    def design_gains(cls, context: GainContext) -> dict[str, Any]:
+        """Returns the closed-loop poles at -w (double) and -w/5: kd = 2.2 m w, kp = 1.4 m w^2, ki = 0.2 m w^3."""
+        m, w = context.inertia, context.bandwidth
+        return {"kp": 1.4 * m * w**2, "kd": 2.2 * m * w, "ki": 0.2 * m * w**3}
+
+    def reset(self, model: RobotModel, period: float) -> None:
+        """Clears the integral; keeps the period and the torque limits."""
+        self.period = period
+        self.torque_limit = model.torque_limit
+        self.integral = np.zeros(model.n)
+        self._frozen = np.zeros(model.n, dtype=bool)
+        self._last = np.zeros(model.n)
+
+    def act(self, obs: Observation) -> np.ndarray:
+        """Returns Kp e + Kd de + Ki integral(e), integrating unless that would deepen saturation."""
+        e = obs["q_ref"] - obs["q"]
+        self._frozen = (np.abs(self._last) >= self.torque_limit) & (np.sign(e) == np.sign(self._last))
+        self.integral = self.integral + np.where(self._frozen, 0.0, e * self.period)
+        self._last = self.feedback(obs) + self.ki * self.integral
+        return self._last
+
+    def signals(self) -> dict[str, Any]:
+        """Returns the integral of e (rad s) and which joints held their integrator (1) this step."""
+        return {"integral": self.integral, "integrator_held": self._frozen.astype(float)}
+
+
 @register_controller("pd_gravity")
 @dataclass
 class PDGravity(PD):
-    """tau = Kp e + Kd de + g(q), with g from the controller's model.
+    """tau = Kp e + Kd de + g(q) (Table 2.1 #5), g from the controller's model.
 
     With an exact g and a constant reference, the set point is globally asymptotically stable
     (Takegaki & Arimoto 1981); a wrong g leaves a steady-state error of Kp^-1 (g - g_hat).
@@ -53,15 +121,32 @@ class PDGravity(PD):
     description: ClassVar[str] = "PD plus gravity compensation g(q) from the model"
 
     def reset(self, model: RobotModel, period: float) -> None:
-        """Keeps the model that supplies g(q)."""
+        """Keeps the model that supplies g."""
         self.model = model
         self._gravity = np.zeros(model.n)
 
+    def gravity_configuration(self, obs: Observation) -> np.ndarray:
+        """Returns where gravity is evaluated: the measured q."""
+        return obs["q"]
+
     def act(self, obs: Observation) -> np.ndarray:
-        """Returns Kp e + Kd de + g(q)."""
-        self._gravity = self.model.gravity(obs["q"])
-        return super().act(obs) + self._gravity
+        """Returns Kp e + Kd de + g."""
+        self._gravity = self.model.gravity(self.gravity_configuration(obs))
+        return self.feedback(obs) + self._gravity
 
     def signals(self) -> dict[str, Any]:
-        """Returns the gravity compensation torque g(q), N m."""
+        """Returns the gravity compensation torque, N m."""
         return {"gravity": self._gravity}
+
+
+@register_controller("pd_precomputed_gravity")
+@dataclass
+class PDPrecomputedGravity(PDGravity):
+    """tau = Kp e + Kd de + g(q_ref) (Table 2.1 #6): gravity along the desired path, so it can be tabulated
+    before the run; it equals PD+gravity at a reached set point."""
+
+    description: ClassVar[str] = "PD plus gravity g(q_ref) along the reference (precomputable)"
+
+    def gravity_configuration(self, obs: Observation) -> np.ndarray:
+        """Returns where gravity is evaluated: the reference q_ref."""
+        return obs["q_ref"]

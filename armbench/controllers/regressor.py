@@ -19,42 +19,41 @@ import numpy as np
 BODY_PARAMETERS = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz")
 
 
+# Flat indices of [v]x and of L(w) in their row-major layouts, with the component of v (or w) and the sign
+# that goes there: building them with one fancy assignment is much faster than np.stack on small arrays.
+_SKEW_SLOTS = np.array([1, 2, 3, 5, 6, 7])
+_SKEW_SOURCE = np.array([2, 1, 2, 0, 1, 0])
+_SKEW_SIGN = np.array([-1.0, 1.0, 1.0, -1.0, -1.0, 1.0])
+_INERTIA_SLOTS = np.array([0, 1, 2, 7, 9, 10, 14, 16, 17])  # rows of L(w): (x y z 0 0 0), (0 x 0 y z 0), (0 0 x 0 y z)
+_INERTIA_SOURCE = np.array([0, 1, 2, 0, 1, 2, 0, 1, 2])
+
+
 def _skew(v: np.ndarray) -> np.ndarray:
-    """Returns the cross-product matrices [v]x of vectors v, shape (..., 3) -> (..., 3, 3)."""
-    zero = np.zeros(v.shape[:-1])
-    x, y, z = v[..., 0], v[..., 1], v[..., 2]
-    return np.stack(
-        [np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1), np.stack([-y, x, zero], -1)], -2
-    )
+    """Returns the cross-product matrices [v]x of vectors v, shape (N, 3) -> (N, 3, 3)."""
+    out = np.zeros((v.shape[0], 9))
+    out[:, _SKEW_SLOTS] = v[:, _SKEW_SOURCE] * _SKEW_SIGN
+    return out.reshape(-1, 3, 3)
 
 
 def _inertia_operator(w: np.ndarray) -> np.ndarray:
-    """Returns L(w) with I w = L(w) (Ixx, Ixy, Ixz, Iyy, Iyz, Izz), shape (..., 3) -> (..., 3, 6)."""
-    zero = np.zeros(w.shape[:-1])
-    x, y, z = w[..., 0], w[..., 1], w[..., 2]
-    return np.stack(
-        [
-            np.stack([x, y, z, zero, zero, zero], -1),
-            np.stack([zero, x, zero, y, z, zero], -1),
-            np.stack([zero, zero, x, zero, y, z], -1),
-        ],
-        -2,
-    )
+    """Returns L(w) with I w = L(w) (Ixx, Ixy, Ixz, Iyy, Iyz, Izz), shape (N, 3) -> (N, 3, 6)."""
+    out = np.zeros((w.shape[0], 18))
+    out[:, _INERTIA_SLOTS] = w[:, _INERTIA_SOURCE]
+    return out.reshape(-1, 3, 6)
 
 
 def body_wrench_operator(w: np.ndarray, al: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Returns (A_f, A_n), shapes (nb, 3, 10): force and moment at O as linear maps of theta_b.
+    """Returns (A_f, A_n), shapes (N, 3, 10): force and moment at O as linear maps of theta_b.
 
     Args:
         w, al, a: angular velocity, angular acceleration and acceleration of O minus gravity, each in the
-            body frame, shape (nb, 3).
+            body frame, shape (N, 3).
     """
-    nb = w.shape[0]
     skew_w = _skew(w)
-    a_f = np.zeros((nb, 3, 10))
+    a_f = np.zeros((w.shape[0], 3, 10))
     a_f[:, :, 0] = a
     a_f[:, :, 1:4] = _skew(al) + skew_w @ skew_w
-    a_n = np.zeros((nb, 3, 10))
+    a_n = np.zeros((w.shape[0], 3, 10))
     a_n[:, :, 1:4] = -_skew(a)
     a_n[:, :, 4:] = _inertia_operator(al) + skew_w @ _inertia_operator(w)
     return a_f, a_n

@@ -55,6 +55,17 @@ class RobotModel:
         self._jac_dot_p, self._jac_dot_r = np.zeros((nb, 3, nv)), np.zeros((nb, 3, nv))
         self._rotation = np.zeros((nb, 3, 3))
 
+    @property
+    def torque_limit(self) -> np.ndarray:
+        """Returns |tau_max| of the actuators driving the joints, shape (n,) (inf where none), N m (N)."""
+        limit = np.full(self.n, np.inf)
+        for actuator in range(self.model.nu):
+            joint = self.model.actuator_trnid[actuator, 0]
+            if self.model.actuator_trntype[actuator] == mujoco.mjtTrn.mjTRN_JOINT and self.model.actuator_ctrllimited[actuator]:
+                matches = np.flatnonzero(self._dof_index == self.model.jnt_dofadr[joint])
+                limit[matches] = np.abs(self.model.actuator_ctrlrange[actuator]).max()
+        return limit
+
     # -- configuration-dependent terms -----------------------------------------------------------
 
     def _at(self, q: np.ndarray) -> None:
@@ -143,7 +154,8 @@ class RobotModel:
         """Returns Y with Y(q, qd, qd_r, qdd_r) theta = M(q) qdd_r + C(q, qd) qd_r + g(q), shape (n, p).
 
         C is the Christoffel form, obtained like ``coriolis`` by polarization of the velocity-product
-        regressor: Y = Y_rne(q, 0, qdd_r) + [Y_rne(q, qd + qd_r, 0) - Y_rne(q, qd - qd_r, 0)] / 4.
+        regressor: Y = Y_rne(q, 0, qdd_r) + [Y_rne(q, qd + qd_r, 0) - Y_rne(q, qd - qd_r, 0)] / 4. All three
+        are linear in the per-body wrench operators, so those are combined before the single projection.
 
         Args:
             q, qd: joint positions and velocities, shape (n,).
@@ -151,43 +163,47 @@ class RobotModel:
         """
         self._at(q)
         self._ensure_jacobians()
-        zero = np.zeros(self.model.nv)
-        inertial = self._rne_regressor(zero, qdd_r, velocity_terms=False)
-        plus = self._rne_regressor(qd + qd_r, zero)
-        minus = self._rne_regressor(qd - qd_r, zero)
-        return inertial + 0.25 * (plus - minus)
+        qdd = np.zeros(self.model.nv)
+        qdd[self._dof_index] = qdd_r
+        plus, minus = np.zeros(self.model.nv), np.zeros(self.model.nv)
+        plus[self._dof_index], minus[self._dof_index] = qd + qd_r, qd - qd_r
+        jac_p, jac_r = self._jac_p, self._jac_r
+        zero = np.zeros((len(self._bodies), 3))
+        bias_plus_p, bias_plus_r = self._velocity_bias(plus)
+        bias_minus_p, bias_minus_r = self._velocity_bias(minus)
+        omega = np.concatenate([zero, jac_r @ plus, jac_r @ minus])
+        alpha = np.concatenate([jac_r @ qdd, bias_plus_r, bias_minus_r])
+        accel = np.concatenate([jac_p @ qdd - self.model.opt.gravity, bias_plus_p, bias_minus_p])
+        rotation = np.concatenate([self._rotation] * 3)
+        to_body = lambda vectors: np.einsum("bji,bj->bi", rotation, vectors)  # noqa: E731  R^T v
+        a_f, a_n = body_wrench_operator(to_body(omega), to_body(alpha), to_body(accel))
+        weights = np.array([1.0, 0.25, -0.25])[:, None, None, None]
+        a_f = (weights * a_f.reshape(3, -1, 3, 10)).sum(axis=0)
+        a_n = (weights * a_n.reshape(3, -1, 3, 10)).sum(axis=0)
+        per_body = self._jac_p_body.transpose(0, 2, 1) @ a_f + self._jac_r_body.transpose(0, 2, 1) @ a_n
+        inertial = per_body.transpose(1, 0, 2).reshape(self.model.nv, -1)
+        armature = np.diag(qdd)[:, self._dof_index]
+        return np.concatenate([inertial, armature], axis=1)[self._dof_index]
 
     def _ensure_jacobians(self) -> None:
-        """Fills the body-origin Jacobians and rotations at the cached q."""
+        """Fills the body-origin Jacobians (world and body frame) and rotations at the cached q."""
         if self._jacobians_valid:
             return
         for row, body in enumerate(self._bodies):
             mujoco.mj_jacBody(self.model, self.data, self._jac_p[row], self._jac_r[row], body)
         self._rotation[:] = self.data.xmat[self._bodies].reshape(-1, 3, 3)
+        # J expressed in the body frame (R^T J): the wrenches are computed there.
+        self._jac_p_body = self._rotation.transpose(0, 2, 1) @ self._jac_p
+        self._jac_r_body = self._rotation.transpose(0, 2, 1) @ self._jac_r
         self._jacobians_valid = True
 
-    def _rne_regressor(self, qvel: np.ndarray, qacc: np.ndarray, velocity_terms: bool = True) -> np.ndarray:
-        """Returns Y_rne with Y_rne theta = M qacc + c(q, qvel) + g at the cached q, shape (n, p)."""
-        jac_p, jac_r, rotation = self._jac_p, self._jac_r, self._rotation
-        omega = jac_r @ qvel
-        alpha = jac_r @ qacc
-        accel = jac_p @ qacc - self.model.opt.gravity
-        if velocity_terms:
-            self.data.qvel[self._dof_index] = qvel
-            mujoco.mj_comVel(self.model, self.data)
-            for row, body in enumerate(self._bodies):
-                point = self.data.xpos[body]
-                mujoco.mj_jacDot(self.model, self.data, self._jac_dot_p[row], self._jac_dot_r[row], point, body)
-            alpha = alpha + self._jac_dot_r @ qvel
-            accel = accel + self._jac_dot_p @ qvel
-        to_body = lambda vectors: np.einsum("bji,bj->bi", rotation, vectors)  # noqa: E731  R^T v
-        a_f, a_n = body_wrench_operator(to_body(omega), to_body(alpha), to_body(accel))
-        per_body = np.einsum("bji,bjk,bkl->ibl", jac_p, rotation, a_f) + np.einsum(
-            "bji,bjk,bkl->ibl", jac_r, rotation, a_n
-        )
-        armature = np.diag(qacc)
-        full = np.concatenate([per_body.reshape(self.model.nv, -1), armature[:, self._dof_index]], axis=1)
-        return full[self._dof_index]
+    def _velocity_bias(self, qvel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Returns (dJ_p/dt qvel, dJ_r/dt qvel) of each body origin at the cached q, shapes (nb, 3)."""
+        self.data.qvel[:] = qvel
+        mujoco.mj_comVel(self.model, self.data)
+        for row, body in enumerate(self._bodies):
+            mujoco.mj_jacDot(self.model, self.data, self._jac_dot_p[row], self._jac_dot_r[row], self.data.xpos[body], body)
+        return self._jac_dot_p @ qvel, self._jac_dot_r @ qvel
 
     # -- mismatch studies ------------------------------------------------------------------------
 

@@ -11,6 +11,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.envs.mujoco import MujocoEnv
 
+from armbench.controllers.robot_model import RobotModel
 from armbench.envs.plant import build_plant_spec
 from armbench.envs.robot_spec import RobotSpec
 from armbench.envs.robots import get_robot
@@ -296,6 +297,15 @@ class ArmEnv(MujocoEnv):
     def torque_limit(self) -> np.ndarray:
         """Returns |tau_max| of each controlled joint, shape (n,), N m (N)."""
         return self._torque_limit.copy()
+
+    @property
+    def home_configuration(self) -> np.ndarray:
+        """Returns the controlled joints at the home keyframe, shape (n,)."""
+        return self._home_configuration()
+
+    def robot_model(self) -> RobotModel:
+        """Returns the exact model of the robot a controller may use (the nominal plant, no scenario)."""
+        return RobotModel(self.nominal_model, self.joint_names)
 
     @property
     def joint_names(self) -> tuple[str, ...]:

@@ -40,7 +40,9 @@ class RobotSpec:
         payload: the rated payload used by the ``payload`` scenario.
         task_space: the Cartesian coordinates of path tasks (None if the robot has none).
         task_defaults: per task name, the robot's default task parameters.
-        default_gains: per controller name, the robot's default gains (see each controller's fields).
+        default_gains: per controller name, gains that override the designed defaults.
+        bandwidth: natural frequency of the joint loops the default gains are designed for, rad/s
+            (see ``armbench.controllers.gains``).
         control_period: default control period, s (an integer multiple of the MJCF timestep).
         camera: the scene camera used for rendering.
         end_effector_site: the tool-point site.
@@ -57,6 +59,7 @@ class RobotSpec:
     task_space: TaskSpace | None = None
     task_defaults: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     default_gains: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    bandwidth: float = 10.0
     control_period: float = 0.001
     camera: str | None = None
     end_effector_site: str = "end_effector"

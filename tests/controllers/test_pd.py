@@ -4,6 +4,8 @@ import numpy as np
 import pytest
 
 from armbench.benchmarks.episode import RunConfig, run_episode
+from armbench.controllers import make_controller
+from armbench.envs import ArmEnv
 
 L1, M1, M2, R1, R2, G = 0.3, 2.16, 1.68, 0.15, 0.15, 9.81
 
@@ -25,7 +27,7 @@ def test_pd_settles_where_the_spring_balances_gravity():
     """Plain PD settles at q* with Kp (q_ref - q*) = g(q*) (Galhano's closed-form G), not at the goal."""
     result = run_episode(RunConfig("planar_2r", "pd", "step", duration=6.0))
     q_final, q_goal = result.history.q[-1], result.history.q_ref[-1]
-    kp = np.array([60.0, 12.0])
+    kp = make_controller("pd", ArmEnv("planar_2r")).kp
     # The residual is the decay left after 6 s of a ~15 rad/s critically damped loop: far below 1e-6.
     np.testing.assert_allclose(kp * (q_goal - q_final), galhano_gravity(q_final), atol=1e-6)
     assert np.abs(q_goal - q_final).max() > 0.05  # the offset PD+gravity removes is real

@@ -58,12 +58,32 @@ def test_third_party_controller_plugs_in_through_the_entry_point_group(monkeypat
         base._REGISTRY.pop("constant_torque", None)
 
 
-def test_gains_are_robot_defaults_overridden_and_broadcast():
-    """A scalar override applies to every joint; the other gains keep the robot's defaults."""
+def test_default_pd_gains_follow_the_documented_design_rule():
+    """kp = M_ii(home) w^2 and kd = 2 M_ii(home) w, with M from Galhano's eq. 4.14 at home (q2 = pi/2)."""
     env = ArmEnv("planar_2r")
+    j1, j2 = 0.01755 + 2.16 * 0.15**2, 0.01324 + 1.68 * 0.15**2
+    inertia = np.array([j1 + j2 + 1.68 * 0.3**2, j2])  # cos(q2) = 0 at home
+    w = env.robot.bandwidth
+    controller = make_controller("pd", env)
+    np.testing.assert_allclose(controller.kp, inertia * w**2, rtol=1e-12)
+    np.testing.assert_allclose(controller.kd, 2 * inertia * w, rtol=1e-12)
+
+
+def test_default_gains_keep_the_default_step_within_the_torque_limits():
+    """Kp times the default step offset stays below the actuator limits (gains sized to the robot)."""
+    env = ArmEnv("planar_2r", task="step")
+    controller = make_controller("pd", env)
+    offset = np.abs(env.robot.task_defaults["step"]["offset"])
+    assert np.all(controller.kp * offset < env.torque_limit)
+
+
+def test_gain_overrides_are_broadcast_and_keep_the_other_defaults():
+    """A scalar override applies to every joint; the other gains keep their defaults."""
+    env = ArmEnv("planar_2r")
+    default = make_controller("pd", env)
     controller = make_controller("pd", env, gains={"kp": 50.0})
     np.testing.assert_array_equal(controller.kp, [50.0, 50.0])
-    np.testing.assert_array_equal(controller.kd, env.robot.default_gains["pd"]["kd"])
+    np.testing.assert_array_equal(controller.kd, default.kd)
 
 
 def test_unknown_or_badly_sized_gain_is_an_error_listing_the_valid_ones():

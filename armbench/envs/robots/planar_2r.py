@@ -14,11 +14,6 @@ def _inverse_path(p: np.ndarray, q_start: np.ndarray) -> np.ndarray:
     return kinematics.inverse_kinematics(p, elbow=kinematics.elbow_of(q_start))
 
 
-# Default gains. The joint-space inertia at home (q2 = pi/2) is diag(0.268, 0.051) kg m^2; the model-free
-# laws get a closed-loop natural frequency of about 15 rad/s (kp = M_ii w^2, kd = 2 M_ii w), which keeps the
-# default 0.4/0.6 rad step inside the 30/10 N m limits. See armbench/assets/planar_2r/README.md.
-_PD_GAINS = {"kp": [60.0, 12.0], "kd": [8.0, 1.5]}
-
 PLANAR_2R = RobotSpec(
     name="planar_2r",
     env_id="armbench/Planar2R-v0",
@@ -39,7 +34,9 @@ PLANAR_2R = RobotSpec(
         "circle": {"radius": 0.1, "period": 2.0, "plane": (0, 1), "duration": 4.5},
         "line": {"displacement": [-0.15, 0.15], "period": 2.0, "duration": 4.5},
     },
-    default_gains={"pd": _PD_GAINS, "pd_gravity": _PD_GAINS},
+    # The joint inertias at home are 0.268 and 0.051 kg m^2; at 15 rad/s a PD gets kp = (60.4, 11.5) N m/rad,
+    # which keeps the default 0.4/0.6 rad step inside the 30/10 N m limits.
+    bandwidth=15.0,
     control_period=0.001,
     camera="front",
 )

@@ -1,0 +1,101 @@
+"""Computed torque and computed torque+ (Sasaki 1997, Table 2.1 #10 and #11).
+
+Sign convention: e = q_ref - q, de = qd_ref - qd. Gains act on accelerations: kp in 1/s^2, kd in 1/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from armbench.controllers.base import Observation, register_controller
+from armbench.controllers.gains import GainContext, acceleration_gains
+from armbench.controllers.robot_model import RobotModel
+
+
+@register_controller("computed_torque")
+@dataclass
+class ComputedTorque:
+    """tau = M(q)(qdd_ref + Kd de + Kp e) + C(q, qd) qd + g(q).
+
+    With the exact model the error obeys the linear dynamics e'' + Kd e' + Kp e = 0 for every joint.
+
+    Attributes:
+        kp: 1/s^2, shape (n,).
+        kd: 1/s, shape (n,).
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str] = "computed torque (inverse dynamics with PD on the acceleration)"
+    per_joint: ClassVar[tuple[str, ...]] = ("kp", "kd")
+    kp: Any = 100.0
+    kd: Any = 20.0
+
+    @classmethod
+    def design_gains(cls, context: GainContext) -> dict[str, Any]:
+        """Returns the error dynamics (s + w)^2: kp = w^2, kd = 2 w."""
+        return acceleration_gains(context)
+
+    def reset(self, model: RobotModel, period: float) -> None:
+        """Keeps the model."""
+        self.model = model
+        self._acceleration = np.zeros(model.n)
+
+    def commanded_acceleration(self, obs: Observation) -> np.ndarray:
+        """Returns qdd_ref + Kd de + Kp e."""
+        return obs["qdd_ref"] + self.kd * (obs["qd_ref"] - obs["qd"]) + self.kp * (obs["q_ref"] - obs["q"])
+
+    def act(self, obs: Observation) -> np.ndarray:
+        """Returns M(q) u + C(q, qd) qd + g(q) for the commanded acceleration u."""
+        self._acceleration = self.commanded_acceleration(obs)
+        return self.model.inverse_dynamics(obs["q"], obs["qd"], self._acceleration)
+
+    def signals(self) -> dict[str, Any]:
+        """Returns the commanded acceleration u, rad/s^2."""
+        return {"commanded_acceleration": self._acceleration}
+
+
+@register_controller("computed_torque_plus")
+@dataclass
+class ComputedTorquePlus(ComputedTorque):
+    """Computed torque minus C(q, qd) v, with v a first-order filter of the errors (Table 2.1 #11):
+
+    v = -p/(p + lam) de - 1/(p + lam) (Kp e + Kd de), p = d/dt. With x1 = de/(p + lam) and
+    x2 = (Kp e + Kd de)/(p + lam) this is v = -(de - lam x1) - x2; both filters are discretised exactly for
+    an input held over the control period.
+
+    Attributes:
+        filter_rate: lam, 1/s.
+    """
+
+    description: ClassVar[str] = "computed torque+ (computed torque minus C v, v a filtered error)"
+    filter_rate: float = 20.0
+
+    @classmethod
+    def design_gains(cls, context: GainContext) -> dict[str, Any]:
+        """Returns the computed-torque gains and a filter as fast as the loop (lam = w)."""
+        return {**acceleration_gains(context), "filter_rate": context.bandwidth}
+
+    def reset(self, model: RobotModel, period: float) -> None:
+        """Clears the filter states."""
+        super().reset(model, period)
+        self._decay = np.exp(-self.filter_rate * period)
+        self._input_weight = (1 - self._decay) / self.filter_rate
+        self._x1 = np.zeros(model.n)
+        self._x2 = np.zeros(model.n)
+        self._v = np.zeros(model.n)
+
+    def act(self, obs: Observation) -> np.ndarray:
+        """Returns the computed-torque command minus C(q, qd) v."""
+        e, de = obs["q_ref"] - obs["q"], obs["qd_ref"] - obs["qd"]
+        self._v = -(de - self.filter_rate * self._x1) - self._x2
+        tau = super().act(obs) - self.model.coriolis(obs["q"], obs["qd"], self._v)
+        self._x1 = self._decay * self._x1 + self._input_weight * de
+        self._x2 = self._decay * self._x2 + self._input_weight * (self.kp * e + self.kd * de)
+        return tau
+
+    def signals(self) -> dict[str, Any]:
+        """Returns the commanded acceleration and the filtered error v."""
+        return {**super().signals(), "v": self._v}

@@ -1,0 +1,116 @@
+"""Model-based laws of Sasaki (1997) Table 2.1 that add the reference's dynamics to a PD.
+
+Sign convention: e = q_ref - q, de = qd_ref - qd. The model terms come from the controller's RobotModel
+(exact or perturbed); C is the Christoffel form.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from armbench.controllers.base import Observation, register_controller
+from armbench.controllers.pd import PD
+from armbench.controllers.robot_model import RobotModel
+
+
+@dataclass
+class _ModelBasedPD(PD):
+    """A PD that keeps the controller's model and logs the model torque it adds."""
+
+    def reset(self, model: RobotModel, period: float) -> None:
+        """Keeps the model."""
+        self.model = model
+        self._model_torque = np.zeros(model.n)
+
+    def model_torque(self, obs: Observation) -> np.ndarray:
+        """Returns the model-based term of the law."""
+        raise NotImplementedError
+
+    def act(self, obs: Observation) -> np.ndarray:
+        """Returns the PD term plus the model term."""
+        self._model_torque = self.model_torque(obs)
+        return self.feedback(obs) + self._model_torque
+
+    def signals(self) -> dict[str, Any]:
+        """Returns the model-based torque term, N m."""
+        return {"model_torque": self._model_torque}
+
+
+@register_controller("feedforward")
+@dataclass
+class PrecomputedFeedforward(_ModelBasedPD):
+    """tau = M(q_ref) qdd_ref + C(q_ref, qd_ref) qd_ref + g(q_ref) (Table 2.1 #4): open loop, no feedback.
+
+    The torque depends on the reference only, so it can be computed before the run; any model error or
+    disturbance goes uncorrected. The PD gains are unused (zero by default).
+    """
+
+    description: ClassVar[str] = "open-loop inverse dynamics along the reference (precomputable)"
+    kp: Any = 0.0
+    kd: Any = 0.0
+
+    @classmethod
+    def design_gains(cls, context: Any) -> dict[str, Any]:
+        """Returns no gains: the law is open loop."""
+        return {}
+
+    def model_torque(self, obs: Observation) -> np.ndarray:
+        """Returns the inverse dynamics of the reference."""
+        return self.model.inverse_dynamics(obs["q_ref"], obs["qd_ref"], obs["qdd_ref"])
+
+    def act(self, obs: Observation) -> np.ndarray:
+        """Returns the reference's inverse dynamics alone."""
+        self._model_torque = self.model_torque(obs)
+        return self._model_torque
+
+
+@register_controller("pd_feedforward")
+@dataclass
+class PDPrecomputedFeedforward(_ModelBasedPD):
+    """tau = Kp e + Kd de + M(q_ref) qdd_ref + C(q_ref, qd_ref) qd_ref + g(q_ref) (Table 2.1 #7)."""
+
+    description: ClassVar[str] = "PD plus inverse dynamics along the reference (precomputable)"
+
+    def model_torque(self, obs: Observation) -> np.ndarray:
+        """Returns the inverse dynamics of the reference."""
+        return self.model.inverse_dynamics(obs["q_ref"], obs["qd_ref"], obs["qdd_ref"])
+
+
+@register_controller("pd_plus")
+@dataclass
+class PDPlus(_ModelBasedPD):
+    """tau = M(q) qdd_ref + C(q, qd) qd_ref + g(q) + Kp e + Kd de (Paden & Panja 1988; Table 2.1 #8).
+
+    With the exact model, V = 1/2 de' M(q) de + 1/2 e' Kp e has dV/dt = -de' Kd de <= 0 (skew-symmetry of
+    dM/dt - 2C), so tracking is globally asymptotically stable.
+    """
+
+    description: ClassVar[str] = "PD+ (Paden-Panja): PD plus M qdd_ref + C(q, qd) qd_ref + g at the measured state"
+
+    def model_torque(self, obs: Observation) -> np.ndarray:
+        """Returns M(q) qdd_ref + C(q, qd) qd_ref + g(q)."""
+        q, qd = obs["q"], obs["qd"]
+        return self.model.mass_matrix(q) @ obs["qdd_ref"] + self.model.coriolis(q, qd, obs["qd_ref"]) + self.model.gravity(q)
+
+
+@register_controller("pd_compensation")
+@dataclass
+class PDCompensation(_ModelBasedPD):
+    """tau = Kp e + Kd de + M(q)(qdd_ref + L de) + C(q, qd)(qd_ref + L e) + g(q), L = Kd^-1 Kp (Table 2.1 #9).
+
+    The model terms act on the reference velocity qd_ref + L e of a sliding surface, the non-adaptive core
+    of the Slotine-Li law.
+    """
+
+    description: ClassVar[str] = "PD with compensation: model terms on the sliding reference qd_ref + Kd^-1 Kp e"
+
+    def model_torque(self, obs: Observation) -> np.ndarray:
+        """Returns M(q)(qdd_ref + L de) + C(q, qd)(qd_ref + L e) + g(q)."""
+        q, qd = obs["q"], obs["qd"]
+        rate = self.kp / self.kd
+        e, de = obs["q_ref"] - q, obs["qd_ref"] - qd
+        model = self.model
+        return model.mass_matrix(q) @ (obs["qdd_ref"] + rate * de) + model.coriolis(q, qd, obs["qd_ref"] + rate * e) + model.gravity(q)

@@ -1,0 +1,89 @@
+"""The Slotine-Li regressor Y against MuJoCo's inverse dynamics, on a spatial chain with every kind of offset."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from armbench.controllers import RobotModel
+
+# A 3-joint spatial chain (hinge, slide, hinge) with tilted axes, rotated frames, off-diagonal inertias,
+# armature and gravity off the z axis: every term of the regressor is exercised.
+CHAIN_XML = """
+<mujoco>
+  <option gravity="0.3 -1 -9.81"/>
+  <worldbody>
+    <body name="a" pos="0.1 0.2 0.3" quat="0.9 0.1 0.3 0.2">
+      <joint name="j1" axis="0.3 0.5 0.8" armature="0.2"/>
+      <inertial pos="0.1 -0.05 0.2" mass="2.3" fullinertia="0.3 0.2 0.25 0.01 -0.02 0.03"/>
+      <body name="b" pos="0.4 0.1 -0.1" quat="0.7 -0.2 0.5 0.1">
+        <joint name="j2" type="slide" axis="1 0.2 0.1" armature="0.1"/>
+        <inertial pos="0 0.1 0.05" mass="1.1" fullinertia="0.05 0.04 0.03 0.002 0.001 -0.003"/>
+        <body name="c" pos="0 0.3 0">
+          <joint name="j3" axis="0 1 0"/>
+          <inertial pos="0.2 0 0.01" mass="0.7" diaginertia="0.01 0.02 0.015"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+JOINTS = ("j1", "j2", "j3")
+
+
+@pytest.fixture(scope="module")
+def chain():
+    return mujoco.MjModel.from_xml_string(CHAIN_XML)
+
+
+def mujoco_inverse_dynamics(model, q, qd, qdd):
+    """Returns mj_rne (M qdd + c + g without armature) plus the armature torque."""
+    data = mujoco.MjData(model)
+    data.qpos[:], data.qvel[:] = q, qd
+    mujoco.mj_forward(model, data)
+    data.qacc[:] = qdd
+    result = np.zeros(model.nv)
+    mujoco.mj_rne(model, data, 1, result)
+    return result + model.dof_armature * qdd
+
+
+def test_regressor_times_parameters_is_mujoco_inverse_dynamics(chain):
+    """Y(q, qd, qd, qdd) theta = mj_rne + armature qdd to 1e-9 at random states."""
+    robot = RobotModel(chain, JOINTS)
+    theta = robot.parameters()
+    assert len(theta) == len(robot.parameter_names()) == 3 * 10 + 3
+    for q, qd, qdd in np.random.default_rng(0).normal(0, 2, size=(20, 3, 3)):
+        np.testing.assert_allclose(robot.regressor(q, qd, qd, qdd) @ theta,
+                                   mujoco_inverse_dynamics(chain, q, qd, qdd), atol=1e-9)  # fmt: skip
+
+
+def test_regressor_with_reference_velocity_uses_the_christoffel_coriolis(chain):
+    """Y(q, qd, qd_r, qdd_r) theta = M qdd_r + C(q, qd) qd_r + g with the polarization C."""
+    robot = RobotModel(chain, JOINTS)
+    theta = robot.parameters()
+    for q, qd, qd_r, qdd_r in np.random.default_rng(1).normal(0, 2, size=(20, 4, 3)):
+        expected = robot.mass_matrix(q) @ qdd_r + robot.coriolis(q, qd, qd_r) + robot.gravity(q)
+        np.testing.assert_allclose(robot.regressor(q, qd, qd_r, qdd_r) @ theta, expected, atol=1e-9)
+
+
+def test_regressor_depends_on_kinematics_only(chain):
+    """A model with wrong inertial parameters has the same Y: Y_wrong theta_true is the true dynamics."""
+    robot = RobotModel(chain, JOINTS)
+    wrong = RobotModel.perturbed(chain, JOINTS, 0.3, np.random.default_rng(2))
+    assert not np.allclose(wrong.parameters(), robot.parameters())
+    theta = robot.parameters()
+    for q, qd, qd_r, qdd_r in np.random.default_rng(3).normal(0, 2, size=(10, 4, 3)):
+        np.testing.assert_allclose(wrong.regressor(q, qd, qd_r, qdd_r) @ theta,
+                                   robot.regressor(q, qd, qd_r, qdd_r) @ theta, atol=1e-9)  # fmt: skip
+
+
+def test_parameters_are_the_standard_inertial_parameters(chain):
+    """theta of body c is (m, m c, I about the body origin) computed by hand from its MJCF numbers."""
+    robot = RobotModel(chain, JOINTS)
+    theta = dict(zip(robot.parameter_names(), robot.parameters()))
+    m, c = 0.7, np.array([0.2, 0.0, 0.01])
+    inertia = np.diag([0.01, 0.02, 0.015]) + m * (c @ c * np.eye(3) - np.outer(c, c))
+    assert theta["c.m"] == pytest.approx(m)
+    np.testing.assert_allclose([theta["c.mcx"], theta["c.mcy"], theta["c.mcz"]], m * c, atol=1e-12)
+    np.testing.assert_allclose([theta["c.Ixx"], theta["c.Ixz"], theta["c.Iyy"], theta["c.Izz"]],
+                               [inertia[0, 0], inertia[0, 2], inertia[1, 1], inertia[2, 2]], atol=1e-12)  # fmt: skip
+    assert theta["j1.armature"] == pytest.approx(0.2)
