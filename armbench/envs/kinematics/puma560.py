@@ -178,8 +178,8 @@ def _solve_waist(position: np.ndarray, arm_sign: float) -> tuple[float, float]:
     reach_sq = rho_sq - D3**2
     if reach_sq < -_BOUNDARY_TOL:
         raise UnreachablePoseError(
-            f"target position {position} is unreachable: its distance {np.sqrt(rho_sq):.6f} m from the "
-            f"waist axis is less than the shoulder offset d3 = {D3} m"
+            f"its distance {np.sqrt(rho_sq):.6f} m from the waist axis is less than the shoulder offset "
+            f"d3 = {D3} m"
         )
     r = arm_sign * np.sqrt(max(reach_sq, 0.0))
     # The wrist centre is Rz(q1) (r, -d3) in the horizontal plane.
@@ -192,7 +192,7 @@ def _solve_shoulder_elbow(r: float, h: float, arm_sign: float, elbow_sign: float
     cos_elbow = (r**2 + h**2 - A2**2 - L3**2) / (2.0 * A2 * L3)
     if abs(cos_elbow) > 1.0 + _BOUNDARY_TOL:
         raise UnreachablePoseError(
-            f"target is unreachable: the wrist centre is {np.hypot(r, h):.6f} m from the shoulder, outside "
+            f"it is {np.hypot(r, h):.6f} m from the shoulder, outside the reach "
             f"[{abs(A2 - L3):.6f}, {A2 + L3:.6f}] m"
         )
     cos_elbow = float(np.clip(cos_elbow, -1.0, 1.0))
@@ -261,8 +261,10 @@ def inverse_kinematics(
     try:
         q1, r = _solve_waist(position, arm_sign)
         q2, q3 = _solve_shoulder_elbow(r, position[2] - D1, arm_sign, elbow_sign)
-    except UnreachablePoseError as error:
-        raise UnreachablePoseError(f"{error} (target rotation:\n{rotation})") from None
+    except UnreachablePoseError as reason:
+        raise UnreachablePoseError(
+            f"target position {position} m (rotation {rotation.tolist()}) is unreachable: {reason}"
+        ) from None
     rotation_3 = frames(np.array([q1, q2, q3, 0.0, 0.0, 0.0]))[3][0]
     q4, q5, q6 = _solve_wrist(rotation_3.T @ rotation, wrist == "flip", q4_if_singular)
     return wrap_angle(np.array([q1, q2, q3, q4, q5, q6]))
