@@ -1,18 +1,24 @@
 """Forward and closed-form inverse kinematics of the PUMA 560 (armbench/assets/puma560).
 
-The geometry is the standard Denavit-Hartenberg table of the Robotics Toolbox for Python 1.5.0 `Puma560`
-(the same numbers as `puma560.xml`). The tool point is the `end_effector` site: the origin of DH frame 6,
+The geometry is the standard Denavit-Hartenberg table of the Robotics Toolbox for Python 1.5.0
+`Puma560`
+(the same numbers as `puma560.xml`). The tool point is the `end_effector` site: the origin of DH
+frame 6,
 which is the wrist centre (the model has no tool transform), with the orientation of frame 6.
 
-Branches follow the labels of the toolbox's analytic solver (`ikine_a` configurations l/r, u/d, n/f):
+Branches follow the labels of the toolbox's analytic solver (`ikine_a` configurations l/r, u/d,
+n/f):
 
 - arm "right": the signed reach r of the wrist centre in the arm plane is >= 0 (see `_arm_plane`);
 - elbow "up": the elbow lies above the line from the shoulder to the wrist centre;
 - wrist "flip": sin(q5) > 0; "noflip": sin(q5) <= 0.
 
-All returned angles are wrapped to (-pi, pi]. Joint limits are not applied: several PUMA ranges are not
-inside (-pi, pi] (shoulder -45..225 deg, elbow -225..45 deg, wrist_3 +-266 deg; qn has q3 = -pi, which
-comes back as +pi), so a caller that needs a limited solution shifts angles by 2 pi and checks the range.
+All returned angles are wrapped to (-pi, pi]. Joint limits are not applied: several PUMA ranges are
+not
+inside (-pi, pi] (shoulder -45..225 deg, elbow -225..45 deg, wrist_3 +-266 deg; qn has q3 = -pi,
+which
+comes back as +pi), so a caller that needs a limited solution shifts angles by 2 pi and checks the
+range.
 """
 
 from __future__ import annotations
@@ -31,7 +37,8 @@ DH_D = np.array([D1, 0.0, D3, D4, 0.0, 0.0])
 DH_A = np.array([0.0, A2, A3, 0.0, 0.0, 0.0])
 DH_ALPHA = np.array([np.pi / 2, 0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0.0])
 
-# The elbow-to-wrist-centre vector in the arm plane has length L3 and sits PSI ahead of the forearm angle.
+# The elbow-to-wrist-centre vector in the arm plane has length L3 and sits PSI ahead of the forearm
+# angle.
 L3 = float(np.hypot(A3, D4))
 PSI = float(np.arctan2(D4, A3))
 
@@ -39,10 +46,12 @@ ARMS = ("right", "left")
 ELBOWS = ("up", "down")
 WRISTS = ("noflip", "flip")
 
-# Below this |sin(q5)| the wrist is treated as singular: q4 and q6 are then only defined through their
+# Below this |sin(q5)| the wrist is treated as singular: q4 and q6 are then only defined through
+# their
 # sum, and the pose error from the choice of q4 is at most of this size.
 _WRIST_SINGULAR_TOL = 1e-10
-# Rounding slack when a target sits exactly on the workspace boundary (full stretch, shoulder cylinder).
+# Rounding slack when a target sits exactly on the workspace boundary (full stretch, shoulder
+# cylinder).
 _BOUNDARY_TOL = 1e-12
 
 
@@ -79,13 +88,14 @@ def frames(q: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
         q: joint angles, shape (6,), rad, order waist, shoulder, elbow, wrist_1, wrist_2, wrist_3.
 
     Returns:
-        Seven (rotation (3, 3), origin (3,) in m) pairs; entry i is DH frame i, whose z axis is the axis
+        Seven (rotation (3, 3), origin (3,) in m) pairs; entry i is DH frame i, whose z axis is the
+        axis
         of joint i + 1.
     """
     q = _check_q(q)
     rotation, origin = np.eye(3), np.zeros(3)
     poses = [(rotation, origin)]
-    for theta, d, a, alpha in zip(q, DH_D, DH_A, DH_ALPHA):
+    for theta, d, a, alpha in zip(q, DH_D, DH_A, DH_ALPHA, strict=True):
         turned = rotation @ _rot_z(theta)
         origin = origin + rotation[:, 2] * d + turned[:, 0] * a
         rotation = turned @ _rot_x(alpha)
@@ -114,7 +124,8 @@ def jacobian(q: np.ndarray) -> np.ndarray:
         q: joint angles, shape (6,), rad.
 
     Returns:
-        Shape (6, 6): rows 0-2 map q_dot (rad/s) to the site's linear velocity (m/s), rows 3-5 to its
+        Shape (6, 6): rows 0-2 map q_dot (rad/s) to the site's linear velocity (m/s), rows 3-5 to
+        its
         angular velocity (rad/s), both in world coordinates (the layout of `mj_jacSite`).
     """
     poses = frames(q)
@@ -128,7 +139,7 @@ def jacobian(q: np.ndarray) -> np.ndarray:
 
 
 def _arm_plane(q2: float, q3: float) -> tuple[float, float]:
-    """Returns (r, h): wrist-centre reach and height above the shoulder in the plane of the arm, m."""
+    """Returns (r, h): wrist-centre reach and height above the shoulder in the arm plane, m."""
     r = A2 * np.cos(q2) + L3 * np.cos(q2 + q3 + PSI)
     h = A2 * np.sin(q2) + L3 * np.sin(q2 + q3 + PSI)
     return float(r), float(h)
@@ -159,7 +170,8 @@ def _check_target(position: np.ndarray, rotation: np.ndarray) -> tuple[np.ndarra
     rotation = np.asarray(rotation, dtype=np.float64)
     if position.shape != (3,) or rotation.shape != (3, 3):
         raise ValueError(
-            f"position must have shape (3,) and rotation (3, 3), got {position.shape} and {rotation.shape}"
+            "position must have shape (3,) and rotation (3, 3), "
+            f"got {position.shape} and {rotation.shape}"
         )
     # A loose check: it catches a transposed or non-rotation input, not rounding in a valid one.
     if not np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6) or np.linalg.det(rotation) < 0:
@@ -178,8 +190,8 @@ def _solve_waist(position: np.ndarray, arm_sign: float) -> tuple[float, float]:
     reach_sq = rho_sq - D3**2
     if reach_sq < -_BOUNDARY_TOL:
         raise UnreachablePoseError(
-            f"its distance {np.sqrt(rho_sq):.6f} m from the waist axis is less than the shoulder offset "
-            f"d3 = {D3} m"
+            f"its distance {np.sqrt(rho_sq):.6f} m from the waist axis is less than the "
+            f"shoulder offset d3 = {D3} m"
         )
     r = arm_sign * np.sqrt(max(reach_sq, 0.0))
     # The wrist centre is Rz(q1) (r, -d3) in the horizontal plane.
@@ -187,7 +199,9 @@ def _solve_waist(position: np.ndarray, arm_sign: float) -> tuple[float, float]:
     return float(q1), float(r)
 
 
-def _solve_shoulder_elbow(r: float, h: float, arm_sign: float, elbow_sign: float) -> tuple[float, float]:
+def _solve_shoulder_elbow(
+    r: float, h: float, arm_sign: float, elbow_sign: float
+) -> tuple[float, float]:
     """Returns (q2, q3) putting the wrist centre at reach r and height h in the arm plane."""
     cos_elbow = (r**2 + h**2 - A2**2 - L3**2) / (2.0 * A2 * L3)
     if abs(cos_elbow) > 1.0 + _BOUNDARY_TOL:
@@ -205,8 +219,10 @@ def _solve_shoulder_elbow(r: float, h: float, arm_sign: float, elbow_sign: float
     return float(q2), float(q3)
 
 
-def _solve_wrist(wrist_rotation: np.ndarray, flip: bool, q4_if_singular: float) -> tuple[float, float, float]:
-    """Returns (q4, q5, q6) with Rz(q4) Ry(-q5) Rz(q6) = wrist_rotation (frame 6 seen from frame 3)."""
+def _solve_wrist(
+    wrist_rotation: np.ndarray, flip: bool, q4_if_singular: float
+) -> tuple[float, float, float]:
+    """Returns (q4, q5, q6) with Rz(q4) Ry(-q5) Rz(q6) = wrist_rotation (frame 6 in frame 3)."""
     r = wrist_rotation
     sin5 = np.hypot(r[0, 2], r[1, 2]) * (1.0 if flip else -1.0)
     if abs(sin5) < _WRIST_SINGULAR_TOL:
@@ -237,18 +253,21 @@ def inverse_kinematics(
 
     Args:
         position: target site position, shape (3,), m, world frame.
-        rotation: target site orientation, shape (3, 3), columns are the frame-6 axes in the world frame.
+        rotation: target site orientation, shape (3, 3), columns are the frame-6 axes in the world
+            frame.
         arm: "right" or "left" (module docstring).
         elbow: "up" or "down".
         wrist: "noflip" or "flip".
         q4_if_singular: q4 in rad to use when the wrist is singular (q5 = 0, where only q4 + q6 is
-            defined); pass the current q4 to avoid a jump. Both wrist branches then return the same q.
+            defined); pass the current q4 to avoid a jump. Both wrist branches then return the same
+            q.
 
     Returns:
         q: shape (6,), rad, wrapped to (-pi, pi]; joint limits are not applied.
 
     Raises:
-        UnreachablePoseError: the wrist centre is closer to the waist axis than d3, or farther from (or
+        UnreachablePoseError: the wrist centre is closer to the waist axis than d3, or farther from
+            (or
             closer to) the shoulder than the arm can reach.
         ValueError: bad shapes, a matrix that is not a rotation, or an unknown branch label.
     """

@@ -1,4 +1,4 @@
-"""PUMA 560 kinematics against the toolbox's published poses, MuJoCo's site pose and IK round trips."""
+"""PUMA 560 kinematics against the toolbox's poses, MuJoCo's site pose and IK round trips."""
 
 from pathlib import Path
 
@@ -11,7 +11,8 @@ from armbench.envs.kinematics import puma560 as kin
 
 MODEL_PATH = Path(__file__).parents[3] / "armbench" / "assets" / "puma560" / "puma560.xml"
 
-# RTB 1.5.0 Puma560.fkine at its named poses, printed to 4 decimals (anchors.md §2.1 gives the qz and qn
+# RTB 1.5.0 Puma560.fkine at its named poses, printed to 4 decimals (anchors.md §2.1 gives the qz
+# and qn
 # translations; the rotations and the qr/qs rows were printed by the same toolbox version).
 TOOLBOX_FKINE = {
     "qz": ([0.4521, -0.15, 1.1036], [[1, 0, 0], [0, 1, 0], [0, 0, 1]]),
@@ -30,6 +31,7 @@ BRANCHES = [(a, e, w) for a in kin.ARMS for e in kin.ELBOWS for w in kin.WRISTS]
 
 @pytest.fixture(scope="module")
 def model() -> mujoco.MjModel:
+    """Returns the robot as shipped."""
     return mujoco.MjModel.from_xml_path(str(MODEL_PATH))
 
 
@@ -60,8 +62,12 @@ def test_forward_kinematics_matches_mujoco_end_effector_site(model):
     for q in _random_configurations(50, seed=1):
         position, rotation = kin.forward_kinematics(q)
         site_position, site_rotation = _site_pose(model, q)
-        np.testing.assert_allclose(position, site_position, rtol=0, atol=FLOAT_ATOL, err_msg=f"q={q}")
-        np.testing.assert_allclose(rotation, site_rotation, rtol=0, atol=FLOAT_ATOL, err_msg=f"q={q}")
+        np.testing.assert_allclose(
+            position, site_position, rtol=0, atol=FLOAT_ATOL, err_msg=f"q={q}"
+        )
+        np.testing.assert_allclose(
+            rotation, site_rotation, rtol=0, atol=FLOAT_ATOL, err_msg=f"q={q}"
+        )
 
 
 def test_jacobian_matches_mujoco_site_jacobian(model):
@@ -79,7 +85,7 @@ def test_jacobian_matches_mujoco_site_jacobian(model):
 
 
 def test_inverse_kinematics_round_trips_on_all_eight_branches(model):
-    """Every branch reproduces a random reachable pose, in FK and in MuJoCo, and carries its own label."""
+    """Every branch reproduces a random pose, in FK and in MuJoCo, and carries its own label."""
     for q in _random_configurations(40, seed=3):
         position, rotation = _site_pose(model, q)
         solutions = kin.inverse_kinematics_all(position, rotation)
@@ -103,17 +109,23 @@ def test_inverse_kinematics_on_the_branch_of_a_configuration_returns_that_config
     """branch_of(q) picks the branch whose solution is q itself (up to 2 pi)."""
     for q in _random_configurations(40, seed=4):
         solution = kin.inverse_kinematics(*kin.forward_kinematics(q), **_labels(kin.branch_of(q)))
-        np.testing.assert_allclose(kin.wrap_angle(solution - q), 0.0, rtol=0, atol=1e-8, err_msg=f"q={q}")
+        np.testing.assert_allclose(
+            kin.wrap_angle(solution - q), 0.0, rtol=0, atol=1e-8, err_msg=f"q={q}"
+        )
 
 
 def _labels(branch: tuple[str, str, str]) -> dict[str, str]:
-    return dict(zip(("arm", "elbow", "wrist"), branch))
+    return dict(zip(("arm", "elbow", "wrist"), branch, strict=True))
 
 
 def test_branch_labels_describe_the_arm_geometry():
-    """'right' means positive reach, 'up' means elbow above the shoulder-wrist line, 'flip' means q5 > 0."""
+    """Right is positive reach, up is elbow above the shoulder-wrist line, flip is q5 > 0."""
     # qn of the toolbox is its 'ruf' configuration (right arm, elbow up, wrist flipped).
-    assert kin.branch_of(np.array([0, np.pi / 4, -np.pi, 0, np.pi / 4, 0])) == ("right", "up", "flip")
+    assert kin.branch_of(np.array([0, np.pi / 4, -np.pi, 0, np.pi / 4, 0])) == (
+        "right",
+        "up",
+        "flip",
+    )
     # Upper arm horizontal and forward; forearm hanging down puts the elbow above the shoulder-wrist
     # line, forearm pointing up (qz) puts it below.
     assert kin.branch_of(np.array([0, 0, -np.pi, 0, -0.5, 0])) == ("right", "up", "noflip")
@@ -138,21 +150,32 @@ def test_wrist_singular_pose_uses_the_requested_q4(model):
             assert solution[4] == 0.0, wrist
             np.testing.assert_allclose(solution[:3], q[:3], rtol=0, atol=1e-12, err_msg=wrist)
             np.testing.assert_allclose(
-                kin.wrap_angle(solution[3] + solution[5] - q[3] - q[5]), 0.0, atol=1e-12, err_msg=wrist
+                kin.wrap_angle(solution[3] + solution[5] - q[3] - q[5]),
+                0.0,
+                atol=1e-12,
+                err_msg=wrist,
             )
-            for reached, target in zip(kin.forward_kinematics(solution), (position, rotation)):
+            for reached, target in zip(
+                kin.forward_kinematics(solution), (position, rotation), strict=True
+            ):
                 np.testing.assert_allclose(reached, target, rtol=0, atol=IK_ATOL, err_msg=wrist)
 
 
 @pytest.mark.parametrize(
     "position, reason",
     [
-        (np.array([1.5, 0.0, 0.7]), "outside"),  # 1.5 m away: the wrist reaches 0.865 m from the shoulder.
-        (np.array([0.05, 0.0, 0.9]), "shoulder offset"),  # inside the 0.15 m cylinder round the waist axis.
+        (
+            np.array([1.5, 0.0, 0.7]),
+            "outside",
+        ),  # 1.5 m away: the wrist reaches 0.865 m from the shoulder.
+        (
+            np.array([0.05, 0.0, 0.9]),
+            "shoulder offset",
+        ),  # inside the 0.15 m cylinder round the waist axis.
     ],
 )
 def test_unreachable_target_raises_unreachable_pose_error(position, reason):
-    """Targets out of reach raise UnreachablePoseError (a ValueError) naming the target and the reason."""
+    """Targets out of reach raise UnreachablePoseError naming the target and the reason."""
     with pytest.raises(UnreachablePoseError, match=reason) as error:
         kin.inverse_kinematics(position, np.eye(3))
     assert isinstance(error.value, ValueError)
@@ -160,7 +183,7 @@ def test_unreachable_target_raises_unreachable_pose_error(position, reason):
 
 
 def test_inverse_kinematics_rejects_bad_labels_and_non_rotations():
-    """An unknown branch label or a matrix that is not a rotation is a ValueError naming the problem."""
+    """An unknown branch label or a non-rotation matrix is a ValueError naming the problem."""
     position = kin.forward_kinematics(np.zeros(6))[0]
     with pytest.raises(ValueError, match="elbow='middle'"):
         kin.inverse_kinematics(position, np.eye(3), elbow="middle")
