@@ -1,9 +1,8 @@
 """PUMA 560 model (armbench/assets/puma560) against published dynamics.
 
-References: the Robotics Toolbox for Python 1.5.0 `Puma560` values in shared/reference/anchors.md
-    §2.1
-(printed to 4 decimals), and the simplified numeric model of Galhano (1992), Table 2.2, implemented
-below.
+The references are the Robotics Toolbox for Python 1.5.0 `Puma560` values in
+shared/reference/anchors.md §2.1 (printed to 4 decimals) and the simplified numeric model of Galhano
+(1992), Table 2.2, implemented below.
 """
 
 from pathlib import Path
@@ -65,10 +64,9 @@ FRICTION_AT_RNE_QD = [-27.6323, 10.5039, -7.8853, -0.8928, 1.0856, -0.3468]
 # Half a unit in the 4th printed decimal; the unrounded values agree with MuJoCo to ~1e-10.
 PRINTED_ATOL = 5e-5 + 1e-9
 
-# The asymmetric part of the toolbox's Coulomb friction that the symmetric `frictionloss` leaves
-# out:
-# for qd != 0, tau_f = -|G| Tc(sign qd) = -|G| (Tc+ - Tc-)/2 sign(qd) - |G| (Tc+ + Tc-)/2, a
-# constant.
+# The part of the toolbox's asymmetric Coulomb friction that the symmetric `frictionloss` leaves
+# out. For qd != 0, -|G| Tc(sign qd) = -|G| (Tc+ - Tc-)/2 sign(qd) - |G| (Tc+ + Tc-)/2, and the
+# last term is a constant.
 COULOMB_RESIDUAL = -np.abs(GEAR) * (TC_POS + TC_NEG) / 2
 
 
@@ -87,8 +85,7 @@ def source_model() -> mujoco.MjModel:
     """The model with the source's own link-1 and link-3 data put back after compiling.
 
     The compiler refuses these values (a moving body without mass; Ixx + Izz < Iyy), but the
-    dynamics
-    routines evaluate them, which isolates the effect of the two data fixes.
+    dynamics routines evaluate them, which isolates the effect of the two data fixes.
     """
     source = _load()
     trunk, forearm = source.body("trunk_link").id, source.body("forearm_link").id
@@ -136,8 +133,7 @@ def _izz3_fix_torque(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarr
 
     Izz3 is the inertia about the forearm axis z3. Only the waist turns the forearm about that axis
     (joints 2 and 3 are perpendicular to it), with rate qd1 cos(q2 + q3), so the fix adds the
-    kinetic
-    energy T = dI/2 (qd1 c23)^2 and, by Lagrange, these torques.
+    kinetic energy T = dI/2 (qd1 c23)^2 and, by Lagrange, these torques.
     """
     delta = 0.0205 - SOURCE_IZZ3
     c23, s23 = np.cos(q[1] + q[2]), np.sin(q[1] + q[2])
@@ -326,10 +322,8 @@ def test_friction_torque_matches_toolbox_friction_up_to_the_asymmetric_residual(
     data = mujoco.MjData(model)
     data.qpos[:], data.qvel[:] = model.key("qn").qpos, RNE_QD
     mujoco.mj_forward(model, data)
-    # Only the six friction-loss rows are active (no limit is near), and at these speeds each one
-    # sits at
-    # its bound: stopping the joint within the constraint's 0.02 s time constant needs more than the
-    # bound.
+    # Only the six friction-loss rows are active (no limit is near). At these speeds each row sits
+    # at its bound: stopping the joint within the constraint's 0.02 s time constant needs more.
     assert np.all(data.efc_type == mujoco.mjtConstraint.mjCNSTR_FRICTION_DOF)
     friction = data.qfrc_damper + data.qfrc_constraint
     np.testing.assert_allclose(
@@ -379,8 +373,7 @@ def test_keyframes_are_the_toolbox_poses_and_rest_states(model):
         np.testing.assert_allclose(model.key(key).qpos, qpos, rtol=0, atol=1e-13, err_msg=key)
         mujoco.mj_resetDataKeyframe(model, data, model.key(key).id)
         mujoco.mj_step(model, data, nstep=1000)
-        # ctrl is g(q) to 6 decimals; frictionloss absorbs the rest, leaving a soft-constraint
-        # creep.
+        # ctrl is g(q) to 6 decimals; frictionloss absorbs the rest, up to a soft-constraint creep.
         np.testing.assert_allclose(data.qpos, qpos, rtol=0, atol=1e-6, err_msg=f"{key} drifted")
 
 
@@ -405,19 +398,17 @@ def test_one_second_of_halton_torques_raises_no_warning():
 # 1986, 1 % pruning), an independent reference built from a different version of the AKB parameters.
 #
 # Angle convention: Table 2.2 angles are ours + (0, pi, pi, 0, 0, 0). AKB's base frame is turned by
-# pi
-# about the vertical and its shoulder and elbow zeros sit on the other side, so G2 = -37.2 cos(q2)
-# is
-# -37.2 at AKB's zero but +37.2 at our qz, which is the same physical L-pose (RTB gravload: +37.48).
-# The joint axes coincide physically, so torques keep their sign. q1 and q6 do not enter the table.
+# pi about the vertical and its shoulder and elbow zeros sit on the other side, so G2 = -37.2
+# cos(q2) is -37.2 at AKB's zero but +37.2 at our qz, which is the same physical L-pose (RTB
+# gravload: +37.48). The joint axes coincide physically, so torques keep their sign. q1 and q6 do
+# not enter the table.
 TABLE_2_2_OFFSET = np.array([0.0, np.pi, np.pi, 0.0, 0.0, 0.0])
 
 # Three parameter groups differ between the two published sets (README "Galhano's Table 2.2"):
-# mu: first moment of forearm + wrist about the elbow, along the forearm (kg m); printed as 0.744 =
-# 2 a2 mu,
-#     0.372 = a2 mu and 8.4 = g mu. AKB put the link-4 COM 0.019 m below the wrist centre and d4 =
-# 0.4331 m;
-#     the consensus set puts it 0.019 m above, with d4 = 0.4318 m.
+# mu: first moment of forearm + wrist about the elbow, along the forearm (kg m); printed as
+#     0.744 = 2 a2 mu, 0.372 = a2 mu and 8.4 = g mu. AKB put the link-4 COM 0.019 m on the elbow
+#     side of the wrist centre, with d4 = 0.4331 m; the consensus set puts it 0.019 m beyond it,
+#     with d4 = 0.4318 m.
 # lam: mu times the lateral offset of the forearm (kg m^2); printed as 0.134 and 0.267 = 2 lam.
 # k_c2c2: the cos^2(q2) coefficient of D11 (kg m^2), printed 1.38 (2.76 in the Coriolis terms).
 M_WRIST = MASS[3] + MASS[4] + MASS[5]
@@ -434,15 +425,14 @@ def table_2_2(q, qd, qdd, mu=1.0, lam=1.0, c2c2=1.0):
     """Returns (D (6, 6), Coriolis/centripetal (6,), gravity (6,)) of Table 2.2 at its angles q.
 
     mu, lam and c2c2 scale the printed coefficients of the three parameter groups above (1 = as
-    printed).
-    Terms are transcribed as printed, with two readings:
+    printed). Terms are transcribed as printed, with two readings:
     - "2C2[2,5]", used but never defined on its own, is read from the line that defines
       2C2[2,5] v2v5 + 2C2[3,5] v3v5;
     - in tau[5] the table defines (2C4[2,5] v2v4 + 2C4[3,5] v3v4) as -2C4[2,5] v2v4v3v4 and then
       subtracts it. That double minus makes the q2' q4' q5' terms of tau[4] and tau[5] do work
       2 * 2C4[2,5] q2' q4' q5' although D44, D55 and D45 do not depend on q2 or q3; velocity terms
-      that
-      do work only through dD/dt must cancel, so tau[5] gets a single minus: -2C4[2,5] v2v4v3v4.
+      that do work only through dD/dt must cancel, so tau[5] gets a single minus,
+      -2C4[2,5] v2v4v3v4.
     """
     s2, c2, s3, c3 = np.sin(q[1]), np.cos(q[1]), np.sin(q[2]), np.cos(q[2])
     s4, c4, s5, c5 = np.sin(q[3]), np.cos(q[3]), np.sin(q[4]), np.cos(q[4])
@@ -571,8 +561,7 @@ def _basis(q: np.ndarray) -> dict[str, np.ndarray]:
 
 
 # Each Table 2.2 entry: (row, column) of D or ("G", joint), its printed terms {term: coefficient},
-# and
-# the terms the 1 % pruning dropped (fitted too, so that they do not leak into the printed ones).
+# and the terms the 1 % pruning dropped, which are fitted too so they do not leak into the others.
 TABLE_2_2_ENTRIES = {
     "D11": (
         (0, 0),
@@ -597,8 +586,7 @@ TABLE_2_2_ENTRIES = {
 
 # Where the two parameter sets differ, what our coefficient must be (consensus closed form, or the
 # measured offset from the printed value that README documents), and the printed value's own closed
-# form
-# from the AKB parameters where one exists.
+# form from the AKB parameters where one exists.
 KNOWN_DIFFERENCES = {
     ("D11", "C2S23"): dict(ours=2 * A2 * MU_CONSENSUS, printed=2 * A2 * MU_AKB),
     ("D22", "S3"): dict(ours=2 * A2 * MU_CONSENSUS, printed=2 * A2 * MU_AKB),
@@ -608,12 +596,10 @@ KNOWN_DIFFERENCES = {
     ("G3", "S23"): dict(ours=-G_ACC * MU_CONSENSUS, printed=-G_ACC * MU_AKB, printed_atol=0.06),
     ("D12", "C23"): dict(ours=-LAMBDA_CONSENSUS, printed=-LAMBDA_AKB),
     ("D13", "C23"): dict(ours=-LAMBDA_CONSENSUS, printed=-LAMBDA_AKB),
-    # The AKB values of 000_galhano.md §8 give 1.60 too: Table 2.2 comes from another link-2
-    # version.
+    # The AKB values of 000_galhano.md §8 give 1.60 too: Table 2.2 has another link-2 version.
     ("D11", "C2C2"): dict(ours=K_C2C2_CONSENSUS),
     # Constant terms: rotor inertias G^2 Jm of another version, and the link-3 inertia about the
-    # elbow
-    # axis (0.066 in AKB, 0.086 in the consensus set). Measured offsets ours - printed, kg m^2.
+    # elbow axis (0.066 in AKB, 0.086 in the consensus set). Measured offsets, ours - printed.
     ("D11", "1"): dict(offset=-0.225),
     ("D22", "1"): dict(offset=-2.358),
     ("D23", "1"): dict(offset=+0.026),

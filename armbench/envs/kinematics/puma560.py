@@ -1,10 +1,9 @@
 """Forward and closed-form inverse kinematics of the PUMA 560 (armbench/assets/puma560).
 
 The geometry is the standard Denavit-Hartenberg table of the Robotics Toolbox for Python 1.5.0
-`Puma560`
-(the same numbers as `puma560.xml`). The tool point is the `end_effector` site: the origin of DH
-frame 6,
-which is the wrist centre (the model has no tool transform), with the orientation of frame 6.
+`Puma560` (the same numbers as `puma560.xml`). The tool point is the `end_effector` site: the origin
+of DH frame 6, which is the wrist centre (the model has no tool transform), with the orientation of
+frame 6.
 
 Branches follow the labels of the toolbox's analytic solver (`ikine_a` configurations l/r, u/d,
 n/f):
@@ -14,11 +13,9 @@ n/f):
 - wrist "flip": sin(q5) > 0; "noflip": sin(q5) <= 0.
 
 All returned angles are wrapped to (-pi, pi]. Joint limits are not applied: several PUMA ranges are
-not
-inside (-pi, pi] (shoulder -45..225 deg, elbow -225..45 deg, wrist_3 +-266 deg; qn has q3 = -pi,
-which
-comes back as +pi), so a caller that needs a limited solution shifts angles by 2 pi and checks the
-range.
+not inside (-pi, pi] (shoulder -45..225 deg, elbow -225..45 deg, wrist_3 +-266 deg; qn has q3 = -pi,
+which comes back as +pi), so a caller that needs a limited solution shifts angles by 2 pi and checks
+the range.
 """
 
 from __future__ import annotations
@@ -47,8 +44,7 @@ ELBOWS = ("up", "down")
 WRISTS = ("noflip", "flip")
 
 # Below this |sin(q5)| the wrist is treated as singular: q4 and q6 are then only defined through
-# their
-# sum, and the pose error from the choice of q4 is at most of this size.
+# their sum, and the pose error from the choice of q4 is at most of this size.
 _WRIST_SINGULAR_TOL = 1e-10
 # Rounding slack when a target sits exactly on the workspace boundary (full stretch, shoulder
 # cylinder).
@@ -89,8 +85,7 @@ def frames(q: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
 
     Returns:
         Seven (rotation (3, 3), origin (3,) in m) pairs; entry i is DH frame i, whose z axis is the
-        axis
-        of joint i + 1.
+        axis of joint i + 1.
     """
     q = _check_q(q)
     rotation, origin = np.eye(3), np.zeros(3)
@@ -125,8 +120,7 @@ def jacobian(q: np.ndarray) -> np.ndarray:
 
     Returns:
         Shape (6, 6): rows 0-2 map q_dot (rad/s) to the site's linear velocity (m/s), rows 3-5 to
-        its
-        angular velocity (rad/s), both in world coordinates (the layout of `mj_jacSite`).
+        its angular velocity (rad/s), both in world coordinates (the layout of `mj_jacSite`).
     """
     poses = frames(q)
     tip = poses[-1][1]
@@ -267,8 +261,7 @@ def inverse_kinematics(
 
     Raises:
         UnreachablePoseError: the wrist centre is closer to the waist axis than d3, or farther from
-            (or
-            closer to) the shoulder than the arm can reach.
+            (or closer to) the shoulder than the arm can reach.
         ValueError: bad shapes, a matrix that is not a rotation, or an unknown branch label.
     """
     position, rotation = _check_target(position, rotation)

@@ -12,8 +12,7 @@ from armbench.envs.kinematics import puma560 as kin
 MODEL_PATH = Path(__file__).parents[3] / "armbench" / "assets" / "puma560" / "puma560.xml"
 
 # RTB 1.5.0 Puma560.fkine at its named poses, printed to 4 decimals (anchors.md §2.1 gives the qz
-# and qn
-# translations; the rotations and the qr/qs rows were printed by the same toolbox version).
+# and qn translations; the rotations and the qr/qs rows were printed by the same toolbox version).
 TOOLBOX_FKINE = {
     "qz": ([0.4521, -0.15, 1.1036], [[1, 0, 0], [0, 1, 0], [0, 0, 1]]),
     "qr": ([0.0203, -0.15, 1.5354], [[1, 0, 0], [0, 1, 0], [0, 0, 1]]),
