@@ -279,23 +279,18 @@ def test_data_fixes_change_only_what_their_closed_form_predicts(model, source_mo
         )
 
 
-@pytest.mark.parametrize("key", ["qz", "qr", "qs", "qn"])
-def test_mass_matrix_of_the_model_is_toolbox_inertia_plus_the_izz3_fix(model, source_model, key):
-    """At the named poses M(q) is RTB inertia with M11 raised by 0.008 cos^2(q2 + q3)."""
-    q = model.key(key).qpos
-    mass = _mass_matrix(model, q)
-    if key == "qn":
-        expected = np.array(INERTIA_QN)
-        expected[0, 0] += 0.008 * np.cos(q[1] + q[2]) ** 2
-        np.testing.assert_allclose(mass, expected, rtol=0, atol=PRINTED_ATOL, err_msg=key)
-    elif key == "qz":
-        expected = np.array(INERTIA_QZ_DIAGONAL)
-        expected[0] += 0.008
-        np.testing.assert_allclose(np.diag(mass), expected, rtol=0, atol=PRINTED_ATOL, err_msg=key)
-    # Every pose: the change from the source data is 0.008 c23^2 <= 0.008 kg m^2, in M11 only.
-    change = mass - _mass_matrix(source_model, q)
-    assert np.max(np.abs(change)) <= 0.008 + 1e-12, key
-    assert np.count_nonzero(np.abs(change) > 1e-12) <= 1, f"{key}: {change}"
+def test_mass_matrix_of_the_model_is_toolbox_inertia_plus_the_izz3_fix(model):
+    """As shipped, M(q) is RTB inertia with M11 raised by 0.008 cos^2(q2 + q3), at qz and qn."""
+    q_qz, q_qn = model.key("qz").qpos, model.key("qn").qpos
+    expected_qz = np.array(INERTIA_QZ_DIAGONAL) + [0.008, 0, 0, 0, 0, 0]  # cos(0) = 1
+    np.testing.assert_allclose(
+        np.diag(_mass_matrix(model, q_qz)), expected_qz, rtol=0, atol=PRINTED_ATOL, err_msg="qz"
+    )
+    expected_qn = np.array(INERTIA_QN)
+    expected_qn[0, 0] += 0.008 * np.cos(q_qn[1] + q_qn[2]) ** 2  # = 0.004
+    np.testing.assert_allclose(
+        _mass_matrix(model, q_qn), expected_qn, rtol=0, atol=PRINTED_ATOL, err_msg="qn"
+    )
 
 
 def test_inverse_dynamics_matches_toolbox_rne(model, source_model):
