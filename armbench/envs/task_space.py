@@ -30,3 +30,22 @@ class TaskSpace:
     def dimension(self) -> int:
         """Returns the number of task coordinates m."""
         return len(self.coordinates)
+
+
+def unwrap_path(q_path: np.ndarray, q_start: np.ndarray, revolute: np.ndarray | None = None) -> np.ndarray:
+    """Returns a joint path whose revolute angles move continuously from q_start (no 2 pi jumps).
+
+    Closed-form inverse kinematics returns angles wrapped to (-pi, pi]; a path through q = -pi (the PUMA's
+    qn elbow) would then jump by 2 pi. Each revolute angle is shifted by the multiple of 2 pi that puts the
+    first sample nearest q_start, then unwrapped along the path.
+
+    Args:
+        q_path: shape (N, n), in time order.
+        q_start: shape (n,).
+        revolute: mask of the revolute joints, shape (n,) (default: all).
+    """
+    q_path = np.array(q_path, dtype=float)
+    mask = np.ones(q_path.shape[1], dtype=bool) if revolute is None else np.asarray(revolute, dtype=bool)
+    angles = np.unwrap(np.vstack([q_start[None, :], q_path])[:, mask], axis=0)
+    q_path[:, mask] = angles[1:]
+    return q_path
