@@ -85,7 +85,7 @@
           <geom name="b_drop" class="visual" type="box" size="0.02 0.01 0.0445" pos="0.15 0 -0.0445"
             material="link_orange"/>
           <!-- Reconstruction: C is 0.15 m out along base x from the rail axis (fits Table 7.18's
-            X_Pdes = 0.4 m to 0.2 mm) and 0.089 m below it along base -z. -->
+            X_Pdes = 0.4 m to 4e-7 m) and 0.089 m from it along base -z. -->
           <body name="c_link" pos="0.15 0 -0.089">
             <joint name="c_joint" class="drive10" axis="0 0 1"/>
             <!-- Assumption: 40 x 40 x 2 mm aluminium tube, 0.3 m (0.24624 kg), plus the 0.30 kg D drive. -->

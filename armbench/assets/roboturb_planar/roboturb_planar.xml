@@ -38,7 +38,7 @@
           <motor ctrlrange="-8 8"/>
         </default>
       </default>
-      <!-- Tables 7.15/7.16 reproduce only with 6 N m at D (README "Validation"); 4 N m is the data sheet. -->
+      <!-- Tables 7.15/7.16 reproduce only with 6 N m at D (README "Known issues"); 4 N m is the data sheet. -->
       <default class="drive4">
         <joint armature="0.01"/>
         <motor ctrlrange="-4 4"/>
