@@ -112,9 +112,8 @@ def test_reconstructed_spatial_robot_reproduces_table_7_18():
     """Asserts sec. 7.2.7 on the reconstruction: flange at P_des, F = (17.98, 0, 0) N.
 
     Not independent of the geometry: the shoulder offsets (0.15 m, 0.089 m) were read from this
-        table (model
-    README, step 4). The link lengths, the rail sign and the axes were not, and they carry tau_C,
-    tau_D, the zero F_y, F_z, moments and rail force, and the tool position's y.
+    table (model README, step 4). The link lengths, the rail sign and the axes were not, and they
+    carry tau_C, tau_D, the zero F_y, F_z, moments and rail force, and the tool position's y.
     """
     posture, torques = TABLE_7_18
     position, rotation = spatial.forward_kinematics(np.array(posture))

@@ -74,11 +74,10 @@ def forward_kinematics(q: np.ndarray) -> np.ndarray:
 def jacobian(q: np.ndarray) -> np.ndarray:
     """Returns d(X_P, Y_P, theta_P)/dq, shape (3, 4).
 
-    Column 0 (the rail) is (cos pi/6, sin pi/6, 0); revolute column j is (-(Y_P - Y_j), X_P - X_j,
-    1), with (X_j, Y_j) the joint's position (Weihmann App. B.4). The transpose maps the wrench
-    (F_x, F_y, M_z) that the
-    tool applies to the environment to the joint forces that hold it: (F_A, tau_B, tau_C, tau_D) =
-        J^T F.
+    Column 0 (the rail) is (cos pi/6, sin pi/6, 0); revolute column j is
+    (-(Y_P - Y_j), X_P - X_j, 1), with (X_j, Y_j) the joint's position (Weihmann App. B.4). The
+    transpose maps the wrench (F_x, F_y, M_z) that the tool applies to the environment to the joint
+    forces that hold it: (F_A, tau_B, tau_C, tau_D) = J^T F.
 
     Args:
         q: joint positions, shape (4,), m and rad.
