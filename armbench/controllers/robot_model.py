@@ -66,6 +66,13 @@ class RobotModel:
                 limit[matches] = np.abs(self.model.actuator_ctrlrange[actuator]).max()
         return limit
 
+    def joint_friction(self) -> tuple[np.ndarray, np.ndarray]:
+        """Returns the modelled joint friction: dry (frictionloss, N m) and viscous (damping, N m s/rad), each (n,).
+
+        These are not part of M, C or g; robust laws use them to size their bounds.
+        """
+        return self.model.dof_frictionloss[self._dof_index].copy(), self.model.dof_damping[self._dof_index].copy()
+
     # -- configuration-dependent terms -----------------------------------------------------------
 
     def _at(self, q: np.ndarray) -> None:

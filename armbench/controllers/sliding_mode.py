@@ -29,9 +29,10 @@ class SlidingMode:
 
     With e = q_ref - q: qd_r = qd_ref + L e, qdd_r = qdd_ref + L de, s = qd - qd_r. The switching gain
     comes from a stated bound on the model error: if every true parameter lies within
-    ``parameter_error`` |theta_hat_j| of the model's, the torque error is at most
-    K_i = sum_j |Y_ij| parameter_error |theta_hat_j| + eta_i, which makes |s_i| shrink outside the layer
-    (d/dt 1/2 s' M s <= -eta' |s|). The layer width is Phi_i = K_i / layer_gain_i, so inside it the law is
+    ``parameter_error`` |theta_hat_j| of the model's, and the joint friction (not part of M, C, g) within
+    the same relative error of the model's dry level F_i and viscous coefficient B_i, the torque error is at
+    most K_i = sum_j |Y_ij| parameter_error |theta_hat_j| + (1 + parameter_error)(F_i + B_i |qd_i|) + eta_i,
+    which makes |s_i| shrink outside the layer (d/dt 1/2 s' M s <= -eta' |s|). The layer width is Phi_i = K_i / layer_gain_i, so inside it the law is
     a linear damping -layer_gain s that the sampled loop tolerates; s then stays within |s_i| <= Phi_i.
 
     Attributes:
@@ -64,6 +65,8 @@ class SlidingMode:
         """Keeps the model and its parameters (the centre of the stated uncertainty)."""
         self.model = model
         self.theta_hat = model.parameters()
+        dry, viscous = model.joint_friction()
+        self._friction_bound = (1 + self.parameter_error) * dry, (1 + self.parameter_error) * viscous
         self._s = np.zeros(model.n)
         self._gain = np.zeros(model.n)
         self._layer = np.zeros(model.n)
@@ -76,7 +79,10 @@ class SlidingMode:
         qdd_r = obs["qdd_ref"] + self.sliding_rate * de
         self._s = qd - qd_r
         regressor = self.model.regressor(q, qd, qd_r, qdd_r)
-        self._gain = np.abs(regressor) @ (self.parameter_error * np.abs(self.theta_hat)) + self.reaching_margin
+        dry, viscous = self._friction_bound
+        self._gain = (
+            np.abs(regressor) @ (self.parameter_error * np.abs(self.theta_hat)) + dry + viscous * np.abs(qd) + self.reaching_margin
+        )
         self._layer = self._gain / self.layer_gain
         return regressor @ self.theta_hat - self._gain * np.clip(self._s / self._layer, -1.0, 1.0)
 

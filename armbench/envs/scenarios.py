@@ -70,16 +70,42 @@ SCENARIOS: dict[str, Scenario] = {
             velocity_noise=1e-2,
         ),
         Scenario("friction_off", "joint damping and dry friction removed from the plant", friction_scale=0.0),
+        Scenario(
+            "model_error",
+            "controller's model wrong by up to 30 % (masses, inertias, centres of mass, armature); plant exact",
+            model_error=0.3,
+        ),
     )
 }
 
 
+def combine(first: Scenario, second: Scenario) -> Scenario:
+    """Returns the scenario that applies both (payloads add, friction factors multiply, noises and model
+    errors take the larger)."""
+    return Scenario(
+        name=f"{first.name}+{second.name}",
+        description=f"{first.description}; {second.description}",
+        payload_scale=first.payload_scale + second.payload_scale,
+        friction_scale=first.friction_scale * second.friction_scale,
+        position_noise=max(first.position_noise, second.position_noise),
+        velocity_noise=max(first.velocity_noise, second.velocity_noise),
+        model_error=max(first.model_error, second.model_error),
+    )
+
+
 def get_scenario(name: str) -> Scenario:
-    """Returns the registered scenario ``name``.
+    """Returns the registered scenario ``name``, or the combination ``a+b`` of registered ones.
 
     Raises:
         ValueError: for an unknown name; the message lists the valid ones.
     """
-    if name not in SCENARIOS:
-        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(SCENARIOS)}")
-    return SCENARIOS[name]
+    parts = name.split("+")
+    unknown = [part for part in parts if part not in SCENARIOS]
+    if unknown:
+        raise ValueError(
+            f"unknown scenario {unknown[0]!r}; valid scenarios: {', '.join(SCENARIOS)} (combine them with '+')"
+        )
+    scenario = SCENARIOS[parts[0]]
+    for part in parts[1:]:
+        scenario = combine(scenario, SCENARIOS[part])
+    return scenario

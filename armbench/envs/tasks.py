@@ -92,16 +92,41 @@ class Task:
 
 
 @dataclass
-class SetPointStep(Task):
-    """A step: the reference jumps to home + offset at t = 0 and stays there."""
+class _PointToPoint(Task):
+    """Base of the tasks that go from a start configuration to home + offset.
 
-    name: ClassVar[str] = "step"
-    description: ClassVar[str] = "set-point step from home to home + offset at t = 0"
+    Attributes:
+        offset: goal minus home, shape (n,) or a scalar for every joint.
+        start: the start configuration, shape (n,) (None: home), e.g. the PUMA's qr for a qr -> qn move.
+    """
+
     offset: Any = 0.2
-    duration: float = 3.0
+    start_configuration: Any = None
 
     def __post_init__(self) -> None:
-        self.offset = _per_joint(self.offset, len(self.home), "offset")
+        n = len(self.home)
+        self.offset = _per_joint(self.offset, n, "offset")
+        if self.start_configuration is not None:
+            self.start_configuration = _per_joint(self.start_configuration, n, "start_configuration")
+
+    @property
+    def start(self) -> np.ndarray:
+        """Returns the start configuration."""
+        return self.home if self.start_configuration is None else self.start_configuration
+
+    @property
+    def goal(self) -> np.ndarray:
+        """Returns home + offset."""
+        return self.home + self.offset
+
+
+@dataclass
+class SetPointStep(_PointToPoint):
+    """A step: the reference is the goal home + offset from t = 0 on; the robot starts at rest at start."""
+
+    name: ClassVar[str] = "step"
+    description: ClassVar[str] = "set-point step to home + offset at t = 0"
+    duration: float = 3.0
 
     @property
     def default_duration(self) -> float:
@@ -111,21 +136,20 @@ class SetPointStep(Task):
     def reference(self, t: np.ndarray) -> Reference:
         """Returns the constant goal home + offset with zero velocity and acceleration."""
         shape = (len(t), len(self.home))
-        return Reference(np.broadcast_to(self.home + self.offset, shape).copy(), np.zeros(shape), np.zeros(shape))
+        return Reference(np.broadcast_to(self.goal, shape).copy(), np.zeros(shape), np.zeros(shape))
 
 
 @dataclass
-class QuinticPointToPoint(Task):
-    """A rest-to-rest quintic from home to home + offset in ``move_time``, then a hold."""
+class QuinticPointToPoint(_PointToPoint):
+    """A rest-to-rest quintic from start to home + offset in ``move_time``, then a hold."""
 
     name: ClassVar[str] = "quintic"
-    description: ClassVar[str] = "rest-to-rest quintic polynomial from home to home + offset, then hold"
-    offset: Any = 0.2
+    description: ClassVar[str] = "rest-to-rest quintic polynomial from start to home + offset, then hold"
     move_time: float = 2.0
     hold_time: float = 1.0
 
     def __post_init__(self) -> None:
-        self.offset = _per_joint(self.offset, len(self.home), "offset")
+        super().__post_init__()
         if self.move_time <= 0:
             raise ValueError(f"task parameter 'move_time' must be > 0 s, got {self.move_time}")
 
@@ -135,12 +159,13 @@ class QuinticPointToPoint(Task):
         return self.move_time + self.hold_time
 
     def reference(self, t: np.ndarray) -> Reference:
-        """Returns s(t) = 10 u^3 - 15 u^4 + 6 u^5 (u = t / move_time) scaled by the offset."""
+        """Returns start + s(t) (goal - start), s = 10 u^3 - 15 u^4 + 6 u^5, u = t / move_time."""
         u = np.clip(np.asarray(t, dtype=float) / self.move_time, 0.0, 1.0)[:, None]
         s = 10 * u**3 - 15 * u**4 + 6 * u**5
         s_dot = (30 * u**2 - 60 * u**3 + 30 * u**4) / self.move_time
         s_ddot = (60 * u - 180 * u**2 + 120 * u**3) / self.move_time**2
-        return Reference(self.home + s * self.offset, s_dot * self.offset, s_ddot * self.offset)
+        move = self.goal - self.start
+        return Reference(self.start + s * move, s_dot * move, s_ddot * move)
 
 
 @dataclass

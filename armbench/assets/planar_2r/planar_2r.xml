@@ -3,7 +3,7 @@
   <compiler angle="radian" autolimits="true"/>
 
   <!-- The closed-form reference dynamics (Galhano eqs. 4.14-4.16) have no contacts and no friction. -->
-  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -9.81">
+  <option timestep="0.001" integrator="RK4" gravity="0 0 -9.81">
     <flag contact="disable"/>
   </option>
 

@@ -5,8 +5,8 @@
        z_(i-1), written in frame i as pos = (-a, -d sin(alpha), -d cos(alpha)), axis = (0, sin(alpha), cos(alpha)). -->
   <compiler angle="radian" autolimits="true" inertiafromgeom="false"/>
 
-  <!-- implicitfast at 1 ms: measured accuracy and cost are in README.md ("Timestep and integrator"). -->
-  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -9.81"/>
+  <!-- RK4 at 1 ms: measured accuracy and cost are in README.md ("Timestep and integrator"). -->
+  <option timestep="0.001" integrator="RK4" gravity="0 0 -9.81"/>
 
   <default>
     <default class="puma560">
