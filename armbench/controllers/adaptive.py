@@ -57,7 +57,7 @@ class SlotineLi:
     per_joint: ClassVar[tuple[str, ...]] = ("kd", "sliding_rate")
     kd: Any = 10.0
     sliding_rate: Any = 5.0
-    adaptation_rate: float = 1.0
+    adaptation_rate: float = 3.0
     parameter_bound: float = 0.0
 
     @classmethod

@@ -53,11 +53,15 @@ class SlidingMode:
 
     @classmethod
     def design_gains(cls, context: GainContext) -> dict[str, Any]:
-        """Returns L = w/2, layer_gain = 2 m w (the PD damping) and eta = 1 % of the torque limit."""
+        """Returns L = w/2, layer_gain = m / (4 T) and eta = 1 % of the torque limit.
+
+        The layer is as thin as the sampled loop allows: inside it m ds/dt = -layer_gain s, whose discrete
+        pole with a control period T is 1 - layer_gain T / m = 0.75, a margin of 8 on the stability limit.
+        """
         m, w = context.inertia, context.bandwidth
         return {
             "sliding_rate": np.full(len(m), w / 2),
-            "layer_gain": 2 * m * w,
+            "layer_gain": m / (4 * context.control_period),
             "reaching_margin": 0.01 * context.torque_limit,
         }
 
