@@ -86,7 +86,7 @@ class ArmEnv(MujocoEnv):
     | `task_params` | dict | `None` | overrides of the task's parameters |
     | `duration` | float | `None` | episode length, s (None: the task's default) |
     | `timestep` | float | `None` | physics timestep, s (None: the MJCF's) |
-    | `control_period` | float | `None` | s, a multiple of the timestep (None: the robot's default) |
+    | `control_period` | float | `None` | s, a multiple of the timestep (None: the scenario's, else the robot's) |
     | `initial_noise` | float | `0.0` | half-width of the uniform start perturbation, joint units |
     | `reward_tracking_weight` | float | `1.0` | weight of the squared tracking error |
     | `reward_effort_weight` | float | `0.001` | weight of the squared normalised torque |
@@ -126,7 +126,7 @@ class ArmEnv(MujocoEnv):
         self._plant_model = plant_model if plant_model is not None else plant_spec.compile()
         self.plant_xml = plant_spec.to_xml()
         self.nominal_model = build_plant_spec(self.robot, get_scenario("nominal"), timestep).compile()
-        self.control_period = float(control_period or self.robot.control_period)
+        self.control_period = float(control_period or self.scenario.control_period or self.robot.control_period)
         frame_skip = frame_skip_for(self.control_period, self._plant_model.opt.timestep)
         self.metadata = {**ArmEnv.metadata, "render_fps": int(round(1.0 / self.control_period))}
         super().__init__(

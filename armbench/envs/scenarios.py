@@ -30,6 +30,7 @@ class Scenario:
         velocity_noise: the same for the measured qd, rad/s.
         model_error: relative error bound of the controller's model: each body's mass, inertia and
             centre-of-mass offset and each joint's armature are scaled by 1 + U(-e, e) (seeded).
+        control_period: the sampling period this condition imposes, s (None: the env's own).
     """
 
     name: str
@@ -39,6 +40,7 @@ class Scenario:
     position_noise: float = 0.0
     velocity_noise: float = 0.0
     model_error: float = 0.0
+    control_period: float | None = None
 
     def measure(
         self, q: np.ndarray, qd: np.ndarray, rng: np.random.Generator, unit_scale: np.ndarray
@@ -75,6 +77,11 @@ SCENARIOS: dict[str, Scenario] = {
             "controller's model wrong by up to 30 % (masses, inertias, centres of mass, armature); plant exact",
             model_error=0.3,
         ),
+        Scenario(
+            "sampling_22ms",
+            "control sampled every 22 ms, the period of Sasaki's (1997) DSP controller",
+            control_period=0.022,
+        ),
     )
 }
 
@@ -90,6 +97,7 @@ def combine(first: Scenario, second: Scenario) -> Scenario:
         position_noise=max(first.position_noise, second.position_noise),
         velocity_noise=max(first.velocity_noise, second.velocity_noise),
         model_error=max(first.model_error, second.model_error),
+        control_period=second.control_period if second.control_period is not None else first.control_period,
     )
 
 
