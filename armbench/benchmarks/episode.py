@@ -126,6 +126,7 @@ class EpisodeResult:
     reason: str
     steps: int
     history: History
+    joint_units: tuple[str, ...] = ()
 
 
 def versions() -> dict[str, str]:
@@ -205,8 +206,7 @@ def run_episode(
                 recorder.log_step(
                     data, q=q, qd=qd, tau=applied, q_ref=obs["q_ref"], qd_ref=obs["qd_ref"],
                     qdd_ref=obs["qdd_ref"], signals={"act_time": history.act_time[k], **controller.signals()},
-                    plant={"end_effector_position": info["end_effector_position"],
-                           "clipped": float(np.count_nonzero(applied != tau))},
+                    plant=_plant_signals(info, applied, tau),
                 )  # fmt: skip
             steps = k + 1
             obs, _, terminated, _, info = env.step(tau)
@@ -220,12 +220,26 @@ def run_episode(
     history = history.truncated(steps)
     metrics = episode_metrics(
         history.t, history.q, history.qd, history.q_ref, history.tau,
-        env.torque_limit, history.act_time, env.control_period,
+        env.torque_limit, history.act_time, env.control_period, env.joint_speed_limit,
     )  # fmt: skip
     if recorder is not None:
         recorder.close(summary={"metrics": metrics, "diverged": diverged, "reason": reason, "steps": steps})
     env.close()
-    return EpisodeResult(config, metrics, diverged, reason, steps, history)
+    return EpisodeResult(config, metrics, diverged, reason, steps, history, env.joint_units)
+
+
+def _plant_signals(info: dict[str, Any], applied: np.ndarray, commanded: np.ndarray) -> dict[str, Any]:
+    """Returns the per-step plant quantities logged on /armbench/plant (taken from the env's info)."""
+    signals = {"end_effector_position": info["end_effector_position"],
+               "clipped": float(np.count_nonzero(applied != commanded))}  # fmt: skip
+    for key in _LOGGED_INFO:
+        if key in info:
+            signals[key] = np.asarray(info[key], dtype=float)
+    return signals
+
+
+# Robot-specific info entries worth logging when present (joint speed limits, closed chains).
+_LOGGED_INFO = ("speed_limit_exceeded", "platform_pose", "loop_closure_error")
 
 
 def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, model: RobotModel):

@@ -55,6 +55,21 @@ def mechanical_energy(t: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> float:
     return float(np.sum(np.abs(tau * qd) * dt[:, None]))
 
 
+def speed_violation_ratio(qd: np.ndarray, limit: np.ndarray) -> float:
+    """Returns the fraction of samples and joints whose speed exceeds the joint speed limit.
+
+    Args:
+        qd: joint velocities, shape (N, n), rad/s (m/s).
+        limit: speed limits, shape (n,).
+    """
+    return float(np.mean(np.abs(qd) > limit))
+
+
+def rms_error_per_joint(q: np.ndarray, q_ref: np.ndarray) -> list[float]:
+    """Returns the RMS error of each joint, in that joint's unit (rad or m)."""
+    return np.sqrt(np.mean((q_ref - q) ** 2, axis=0)).tolist()
+
+
 def episode_metrics(
     t: np.ndarray,
     q: np.ndarray,
@@ -64,6 +79,7 @@ def episode_metrics(
     torque_limit: np.ndarray,
     act_time: np.ndarray,
     control_period: float,
+    speed_limit: np.ndarray | None = None,
 ) -> dict[str, float]:
     """Returns the standard metrics of one episode.
 
@@ -72,10 +88,12 @@ def episode_metrics(
         torque_limit: shape (n,).
         act_time: wall time of each ``controller.act`` call, shape (N,), s.
         control_period: s.
+        speed_limit: joint speed limits, shape (n,), or None when the robot has none.
     """
     if len(t) == 0:
         return {}
     mean_act = float(np.mean(act_time))
+    extra = {} if speed_limit is None else {"speed_violation_ratio": speed_violation_ratio(qd, speed_limit)}
     return {
         "rms_error": rms_error(q, q_ref),
         "max_error": max_error(q, q_ref),
@@ -87,6 +105,7 @@ def episode_metrics(
         "act_time_mean": mean_act,
         "act_time_max": float(np.max(act_time)),
         "act_time_ratio": mean_act / control_period,
+        **extra,
     }
 
 
@@ -101,4 +120,5 @@ METRIC_UNITS: Mapping[str, str] = {
     "act_time_mean": "s",
     "act_time_max": "s",
     "act_time_ratio": "-",
+    "speed_violation_ratio": "-",
 }

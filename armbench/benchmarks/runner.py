@@ -7,6 +7,7 @@ the episodes whose configuration (``config_id``) is already in the CSV.
 from __future__ import annotations
 
 import csv
+import json
 import traceback
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -16,11 +17,12 @@ from typing import Any
 from tqdm import tqdm
 
 from armbench.benchmarks.episode import RunConfig, run_episode
-from armbench.benchmarks.metrics import METRIC_UNITS
+from armbench.benchmarks.metrics import METRIC_UNITS, rms_error_per_joint
 from armbench.benchmarks.suite import Episode, Suite
 
 ID_COLUMNS = ["robot", "controller", "label", "task", "scenario", "seed"]
-COLUMNS = ID_COLUMNS + list(METRIC_UNITS) + ["diverged", "reason", "steps", "error", "config_id"]
+COLUMNS = ID_COLUMNS + list(METRIC_UNITS) + ["rms_error_per_joint", "joint_units", "diverged", "reason", "steps",
+                                              "error", "config_id"]  # fmt: skip
 
 
 def results_path(output_dir: Path, suite: Suite) -> Path:
@@ -48,6 +50,10 @@ def run_one(config: dict[str, Any], label: str, log_path: str | None) -> dict[st
         row["reason"] = traceback.format_exc(limit=-3).strip().splitlines()[-1]
         return row
     row.update(result.metrics, diverged=result.diverged, reason=result.reason, steps=result.steps, error="")
+    if result.steps:
+        history = result.history
+        row["rms_error_per_joint"] = json.dumps([float(f"{v:.6g}") for v in rms_error_per_joint(history.q, history.q_ref)])
+    row["joint_units"] = " ".join(result.joint_units)
     return row
 
 

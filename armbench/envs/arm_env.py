@@ -72,6 +72,10 @@ class ArmEnv(MujocoEnv):
     The task's start configuration (the robot's ``home`` keyframe) at rest, plus a uniform perturbation of
     +-``initial_noise`` (joint units) drawn from the seeded ``np_random``.
 
+    Robots whose source gives joint speed limits (``RobotSpec.joint_speed_limits``) count the joints above
+    their limit after each step in ``info["speed_limit_exceeded"]`` (and ``..._total``); the limit is not
+    enforced, as on a robot whose drives only report an overspeed.
+
     ## Episode End
     - Termination: the simulation diverged (non-finite state or a MuJoCo bad-qacc/qpos/qvel warning);
       ``info["diverged"]`` is True.
@@ -194,6 +198,8 @@ class ArmEnv(MujocoEnv):
         self.joint_units = tuple("m" if slide else "rad" for slide in is_slide)
         self._noise_scale = np.where(is_slide, PRISMATIC_NOISE_RATIO, 1.0)
         self._torque_limit = np.abs(model.actuator_ctrlrange).max(axis=1)
+        limits = self.robot.joint_speed_limits
+        self.joint_speed_limit = None if limits is None else np.asarray(limits, dtype=float)
         self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
 
     def _home_configuration(self) -> np.ndarray:
@@ -217,6 +223,7 @@ class ArmEnv(MujocoEnv):
 
     def _get_reset_info(self) -> dict[str, Any]:
         """Returns the info of the start state."""
+        self._speed_violations_total = 0
         return self._info(clipped=0, diverged=False)
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
@@ -248,6 +255,11 @@ class ArmEnv(MujocoEnv):
         w_tracking, w_effort = self._reward_weights
         reward = -(w_tracking * tracking + w_effort * effort)
         info = self._info(clipped=clipped, diverged=diverged)
+        if self.joint_speed_limit is not None:
+            exceeded = int(np.count_nonzero(np.abs(self.data.qvel[self.dof_index]) > self.joint_speed_limit))
+            self._speed_violations_total += exceeded
+            info["speed_limit_exceeded"] = exceeded
+            info["speed_limit_exceeded_total"] = self._speed_violations_total
         info["reward_tracking"] = -w_tracking * tracking
         info["reward_effort"] = -w_effort * effort
         truncated = self._step_index >= self.n_steps

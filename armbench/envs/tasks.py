@@ -9,6 +9,7 @@ Joint quantities are in joint units (rad for revolute, m for prismatic joints); 
 from __future__ import annotations
 
 import dataclasses
+from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, NamedTuple
@@ -203,6 +204,25 @@ class JointSinusoid(Task):
         )
 
 
+# Joint paths already solved in this process, newest last: a benchmark runs the same Cartesian reference for
+# every controller and scenario, and a redundant robot's numerical inverse kinematics costs seconds per path.
+_SOLVED_PATHS: OrderedDict[tuple, np.ndarray] = OrderedDict()
+_SOLVED_PATHS_KEPT = 16
+
+
+def _solve_path(task_space: TaskSpace, x: np.ndarray, q_start: np.ndarray) -> np.ndarray:
+    """Returns task_space.inverse_path(x, q_start), memoised on the exact inputs."""
+    key = (id(task_space.inverse_path), x.tobytes(), q_start.tobytes())
+    if key in _SOLVED_PATHS:
+        _SOLVED_PATHS.move_to_end(key)
+        return _SOLVED_PATHS[key].copy()
+    q = np.asarray(task_space.inverse_path(x, q_start), dtype=float)
+    _SOLVED_PATHS[key] = q.copy()
+    if len(_SOLVED_PATHS) > _SOLVED_PATHS_KEPT:
+        _SOLVED_PATHS.popitem(last=False)
+    return q
+
+
 # Step of the finite differences that turn a Cartesian path into joint rates, s. With a 5-point stencil
 # the truncation error is ~h^4 and the round-off of the second derivative ~64 eps |q| / (12 h^2) ~ 1e-9.
 _DIFFERENCE_STEP = 1e-3
@@ -228,7 +248,7 @@ class CartesianPath(Task):
         h = _DIFFERENCE_STEP
         stencil = t[:, None] + h * np.arange(-2, 3)[None, :]
         times, where = np.unique(stencil, return_inverse=True)
-        q_samples = self.task_space.inverse_path(self.path(times), self.home)
+        q_samples = _solve_path(self.task_space, self.path(times), self.home)
         q = q_samples[where.reshape(stencil.shape)]  # (N, 5, n)
         qd = (q[:, 0] - 8 * q[:, 1] + 8 * q[:, 3] - q[:, 4]) / (12 * h)
         qdd = (-q[:, 0] + 16 * q[:, 1] - 30 * q[:, 2] + 16 * q[:, 3] - q[:, 4]) / (12 * h**2)

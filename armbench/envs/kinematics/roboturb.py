@@ -131,10 +131,15 @@ def _jacobian_from_frames(
     origins: list[np.ndarray], axes: list[np.ndarray], position: np.ndarray
 ) -> np.ndarray:
     """Returns J, (6, 7): (axis; 0) for the rail, (axis x (p - origin); axis) for the hinges."""
-    columns = [np.concatenate([axes[0], np.zeros(3)])]
-    for origin, axis in zip(origins[1:], axes[1:], strict=True):
-        columns.append(np.concatenate([np.cross(axis, position - origin), axis]))
-    return np.stack(columns, axis=1)
+    hinge_axes = np.array(axes[1:])
+    lever = position - np.array(origins[1:])
+    # The cross products written out: np.cross on 3-vectors costs more than the rest of the IK step.
+    linear = hinge_axes[:, [1, 2, 0]] * lever[:, [2, 0, 1]] - hinge_axes[:, [2, 0, 1]] * lever[:, [1, 2, 0]]
+    jacobian = np.zeros((6, 7))
+    jacobian[:3, 0] = axes[0]
+    jacobian[:3, 1:] = linear.T
+    jacobian[3:, 1:] = hinge_axes.T
+    return jacobian
 
 
 def rotation_error(target: np.ndarray, rotation: np.ndarray) -> np.ndarray:
@@ -261,6 +266,50 @@ def _solve(
     return q, error
 
 
+def _settle_redundancy(
+    q: np.ndarray, error: np.ndarray, position: np.ndarray, rotation: np.ndarray, iterations: int = 60
+) -> tuple[np.ndarray, np.ndarray]:
+    """Returns the exact minimiser of h on the self-motion manifold near q (and its pose error).
+
+    ``_solve`` stops the null-space walk once its steps are small, which leaves q a little off the
+    minimiser, by an amount that varies from sample to sample; differentiating a path of such solutions
+    (the joint rates and accelerations of a task) would amplify that scatter. Sequential quadratic steps
+    of min 1/2 (q - HOME)' S^-2 (q - HOME) subject to the linearised pose error,
+    dq = S^2 J' (J S^2 J')^-1 (e + J (q - HOME)) - (q - HOME), converge to the KKT point, which is a smooth
+    function of the pose. Kept only if it converges with the rail inside its stroke (else q is returned).
+    """
+    weights = _NULLSPACE_SCALE**2
+    candidate = q.copy()
+    for _ in range(iterations):
+        candidate_error, jacobian = _pose_error_and_jacobian(candidate, position, rotation)
+        offset = candidate - HOME
+        scaled = jacobian * weights
+        step = scaled.T @ np.linalg.solve(scaled @ jacobian.T, candidate_error + jacobian @ offset) - offset
+        step *= min(1.0, 0.05 / max(np.linalg.norm(step), 1e-300))
+        candidate = candidate + step
+        if np.linalg.norm(step) < 1e-13:
+            break
+    else:
+        return q, error
+    if not JOINT_LOWER_LIMITS[0] <= candidate[0] <= JOINT_UPPER_LIMITS[0]:
+        return q, error
+    return candidate, _pose_error_and_jacobian(candidate, position, rotation)[0]
+
+
+def _follow(q: np.ndarray, position: np.ndarray, rotation: np.ndarray, tolerance: float) -> np.ndarray | None:
+    """Returns the self-motion minimiser at a pose next to the one q solves, or None if it does not settle.
+
+    Along a finely sampled path the previous solution is within a few 1e-4 of the next one, where the
+    quadratic iteration of ``_settle_redundancy`` converges in a handful of steps on its own.
+    """
+    error = _pose_error_and_jacobian(q, position, rotation)[0]
+    candidate, candidate_error = _settle_redundancy(q, error, position, rotation, iterations=20)
+    if candidate is q or max(np.linalg.norm(candidate_error[:3]), np.linalg.norm(candidate_error[3:])) >= tolerance:
+        return None
+    candidate[1:] = _wrap(candidate[1:])
+    return candidate
+
+
 def _wrap(angles: np.ndarray) -> np.ndarray:
     """Returns angles wrapped to [-pi, pi)."""
     return np.mod(angles + np.pi, 2 * np.pi) - np.pi
@@ -363,6 +412,7 @@ def inverse_kinematics(
             "centre is out of reach of the arm for every rail position in the stroke"
         )
     q, error = _solve(start, position, rotation, tolerance, max_iterations, damping)
+    q, error = _settle_redundancy(q, error, position, rotation)
     size = max(np.linalg.norm(error[:3]), np.linalg.norm(error[3:]))
     if size >= tolerance:
         raise UnreachablePoseError(
@@ -421,10 +471,12 @@ def joint_path(
     q_previous = np.array(HOME if q_start is None else q_start, dtype=float)
     solutions = []
     for index, (position, rotation) in enumerate(zip(positions, rotations, strict=True)):
-        try:
-            q = inverse_kinematics(position, rotation, q_previous, tolerance=tolerance)
-        except UnreachablePoseError as error:
-            raise UnreachablePoseError(f"path sample {index}: {error}") from error
+        q = _follow(q_previous, position, rotation, tolerance) if index > 0 else None
+        if q is None:  # the first sample, or a step the quadratic iteration alone does not settle
+            try:
+                q = inverse_kinematics(position, rotation, q_previous, tolerance=tolerance)
+            except UnreachablePoseError as error:
+                raise UnreachablePoseError(f"path sample {index}: {error}") from error
         jump = np.max(np.abs(q - q_previous))
         if index > 0 and jump > max_joint_step:
             raise UnreachablePoseError(
