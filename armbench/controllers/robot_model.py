@@ -213,18 +213,29 @@ class RobotModel:
     ) -> RobotModel:
         """Returns a model whose inertial parameters are wrong by up to ``relative_error``.
 
-        Every moving body's mass, principal inertias (one common factor, so the inertia stays physical)
-        and centre-of-mass offset, and every joint's armature, are multiplied by independent factors
-        1 + U(-e, e) drawn from ``rng``.
+        The wrong parameters are those of ``perturbed_model(model, relative_error, rng)``.
         """
-        if not 0 <= relative_error < 1:
-            raise ValueError(f"relative_error must be in [0, 1), got {relative_error}")
-        wrong = copy.deepcopy(model)
-        e = relative_error
-        moving = np.arange(1, wrong.nbody)
-        wrong.body_mass[moving] *= 1 + rng.uniform(-e, e, size=moving.size)
-        wrong.body_inertia[moving] *= (1 + rng.uniform(-e, e, size=moving.size))[:, None]
-        wrong.body_ipos[moving] *= (1 + rng.uniform(-e, e, size=moving.size))[:, None]
-        wrong.dof_armature[:] *= 1 + rng.uniform(-e, e, size=wrong.nv)
-        mujoco.mj_setConst(wrong, mujoco.MjData(wrong))
-        return cls(wrong, joints)
+        return cls(perturbed_model(model, relative_error, rng), joints)
+
+
+def perturbed_model(model: mujoco.MjModel, relative_error: float, rng: np.random.Generator) -> mujoco.MjModel:
+    """Returns a copy of ``model`` whose inertial parameters are wrong by up to ``relative_error``.
+
+    Every moving body's mass, principal inertias (one common factor, so the inertia stays physical)
+    and centre-of-mass offset, and every joint's armature, are multiplied by independent factors
+    1 + U(-e, e) drawn from ``rng``. The kinematics (body frames, sites, joints) are untouched.
+
+    Raises:
+        ValueError: if ``relative_error`` is not in [0, 1).
+    """
+    if not 0 <= relative_error < 1:
+        raise ValueError(f"relative_error must be in [0, 1), got {relative_error}")
+    wrong = copy.deepcopy(model)
+    e = relative_error
+    moving = np.arange(1, wrong.nbody)
+    wrong.body_mass[moving] *= 1 + rng.uniform(-e, e, size=moving.size)
+    wrong.body_inertia[moving] *= (1 + rng.uniform(-e, e, size=moving.size))[:, None]
+    wrong.body_ipos[moving] *= (1 + rng.uniform(-e, e, size=moving.size))[:, None]
+    wrong.dof_armature[:] *= 1 + rng.uniform(-e, e, size=wrong.nv)
+    mujoco.mj_setConst(wrong, mujoco.MjData(wrong))
+    return wrong
