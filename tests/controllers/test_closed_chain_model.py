@@ -166,8 +166,10 @@ def test_reduced_model_predicts_the_simulated_actuated_accelerations(parallel_3r
         mujoco.mj_fullM(model, data, mass)
         # MuJoCo's equalities are soft: with impedance d = 0.9999 (the model's solimp, MuJoCo's
         # upper limit) the solver delivers the acceleration the closures demand, M^-1 J' f, short
-        # by up to a fraction 1 - d of it (measured: at most 8.7e-5 of |M^-1 qfrc_constraint|, or
-        # 2.2e-5 of |qacc|). Hence the tolerance 1e-4 |M^-1 qfrc_constraint|.
+        # by up to a fraction 1 - d of it (over all joints: up to 8.7e-5 of |M^-1 qfrc_constraint|;
+        # at the drives, over 1000 such states: 2.6e-5 of it, 4.4e-5 of |qacc|). Hence the
+        # tolerance 1e-4 |M^-1 qfrc_constraint|; the same states under rigid closures agree to
+        # 1e-11 (next test).
         closure_acceleration = np.linalg.norm(np.linalg.solve(mass, data.qfrc_constraint))
         np.testing.assert_allclose(
             predicted_accelerations(robot, q, qd, data),
@@ -263,8 +265,10 @@ def test_mdot_minus_2c_is_skew_and_c_is_the_christoffel_form_of_the_reduced_mass
         c_matrix = robot.coriolis_matrix(q, qd)
         m_dot = (robot.mass_matrix(q + h * qd) - robot.mass_matrix(q - h * qd)) / (2 * h)
         skew = m_dot - 2 * c_matrix
-        # Truncation ~h^2 |M_a'''| and round-off ~1e-16 |M_a| / h: both below 1e-10 kg m^2/s.
-        np.testing.assert_allclose(skew, -skew.T, atol=1e-9, err_msg=f"at q_a {q}, qd_a {qd}")
+        # Central differences with h = 1e-5: truncation ~h^2 |qd|^3 |M_a'''| / 6 (measured: up to
+        # 2e-9 over 50 states) and the closure solve's 1e-12 m tolerance over 2h (< 2e-9), against
+        # |dM_a/dt| up to 0.07 kg m^2/s. Leaving out G' M dG/dt breaks this by ~1e-2.
+        np.testing.assert_allclose(skew, -skew.T, atol=1e-8, err_msg=f"at q_a {q}, qd_a {qd}")
         # partial[k, i, j] = dM_ij/dq_k; C_ij = sum_k (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k/2.
         partial = np.array(
             [
@@ -277,8 +281,9 @@ def test_mdot_minus_2c_is_skew_and_c_is_the_christoffel_form_of_the_reduced_mass
             + np.einsum("jik,k->ij", partial, qd)
             - np.einsum("ijk,k->ij", partial, qd)
         )
+        # Same error budget (measured: 2e-11).
         np.testing.assert_allclose(
-            c_matrix, christoffel, atol=1e-9, err_msg=f"at q_a {q}, qd_a {qd}"
+            c_matrix, christoffel, atol=1e-8, err_msg=f"at q_a {q}, qd_a {qd}"
         )
 
 
