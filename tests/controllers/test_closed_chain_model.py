@@ -67,21 +67,34 @@ FOUR_BARS = {
 }
 
 
-def load_3rrr() -> mujoco.MjModel:
-    """Returns the 3-RRR with a dense constraint Jacobian (so efc_J reads as a matrix)."""
-    model = mujoco.MjModel.from_xml_path(str(ASSETS / "parallel_3rrr" / "parallel_3rrr.xml"))
+def load_3rrr(name: str = "parallel_3rrr.xml") -> mujoco.MjModel:
+    """Returns a model of the 3-RRR folder with a dense constraint Jacobian (efc_J as a matrix)."""
+    model = mujoco.MjModel.from_xml_path(str(ASSETS / "parallel_3rrr" / name))
     model.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
     return model
 
 
-def load_variant(variant: str) -> tuple[mujoco.MjModel, tuple[str, ...], np.ndarray, float]:
-    """Returns (model, actuated joints, their home positions, torque limit) of a test mechanism."""
+def load_3rprr() -> mujoco.MjModel:
+    """Returns the 3-RPRR (actuated a_i hinges and d_i slides) with a dense constraint Jacobian."""
+    return load_3rrr("parallel_3rprr.xml")
+
+
+def load_variant(variant: str) -> tuple[mujoco.MjModel, tuple[str, ...], np.ndarray, np.ndarray]:
+    """Returns (model, actuated joints, their home positions, spread) of a test mechanism.
+
+    The spread is how far random configurations go from home per joint: 0.3 rad, or 1 cm on the
+    3-RPRR's slides (stroke +-5 cm).
+    """
     if variant == "parallel_3rrr":
         model = load_3rrr()
-        return model, ACTUATED, model.key("home").qpos[ACTUATED_QPOS], 4.2
+        return model, ACTUATED, model.key("home").qpos[ACTUATED_QPOS], np.full(3, 0.3)
+    if variant == "parallel_3rprr":
+        model, joints = load_3rprr(), (*ACTUATED, "d1_joint", "d2_joint", "d3_joint")
+        dofs = [model.joint(name).dofadr[0] for name in joints]
+        return model, joints, model.key("home").qpos[dofs], np.repeat([0.3, 0.01], 3)
     pin, closure = FOUR_BARS[variant]
     model = mujoco.MjModel.from_xml_string(FOUR_BAR_XML.format(pin=pin, closure=closure))
-    return model, ("crank_joint",), np.zeros(1), 2.0
+    return model, ("crank_joint",), np.zeros(1), np.full(1, 0.3)
 
 
 @pytest.fixture(scope="module")
@@ -180,20 +193,22 @@ def test_reduced_model_predicts_the_simulated_actuated_accelerations(parallel_3r
         )
 
 
-@pytest.mark.parametrize("variant", ["parallel_3rrr", *FOUR_BARS])
+@pytest.mark.parametrize("variant", ["parallel_3rrr", "parallel_3rprr", *FOUR_BARS])
 def test_reduced_model_equals_rigid_closure_dynamics_from_mujoco_constraint_jacobian(variant):
     """The reduced accelerations are those of rigid closures built from MuJoCo's M, bias and efc_J.
 
-    Mechanisms: the 3-RRR, and a four-bar in a vertical plane closed by a connect between sites,
-    a connect with an anchor, or a weld. MuJoCo's own closure residual vanishes at the solution.
+    Mechanisms: the 3-RRR, the 3-RPRR (six actuated joints, three of them slides), and a four-bar
+    in a vertical plane closed by a connect between sites, a connect with an anchor, or a weld.
+    MuJoCo's own closure residual vanishes at the solution.
     """
-    model, joints, home, limit = load_variant(variant)
+    model, joints, home, spread = load_variant(variant)
     robot, rng = ClosedChainRobotModel(model, joints), np.random.default_rng(2)
     data = mujoco.MjData(model)
     dofs = [model.joint(name).dofadr[0] for name in joints]
     for _ in range(10):
-        q = home + rng.uniform(-0.3, 0.3, robot.n)
-        qd, ctrl = rng.uniform(-3, 3, robot.n), rng.uniform(-limit, limit, robot.n)
+        q = home + spread * rng.uniform(-1, 1, robot.n)
+        qd = 10 * spread * rng.uniform(-1, 1, robot.n)  # up to 3 rad/s, 0.1 m/s
+        ctrl = model.actuator_ctrlrange[:, 1] * rng.uniform(-1, 1, model.nu)
         qpos, qvel = robot.full_configuration(q), robot.velocity_map(q) @ qd
         data.qpos[:], data.qvel[:], data.ctrl[:] = qpos, qvel, ctrl
         mujoco.mj_forward(model, data)
