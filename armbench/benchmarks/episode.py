@@ -19,6 +19,7 @@ import numpy as np
 import armbench
 from armbench.benchmarks.metrics import episode_metrics
 from armbench.controllers import RobotModel, make_controller
+from armbench.controllers.closed_chain_model import perturbed_robot_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
 
@@ -101,6 +102,7 @@ class History:
     qpos: np.ndarray
     qvel: np.ndarray
     act_time: np.ndarray
+    loop_closure_error: np.ndarray  # m, NaN for serial robots
 
     @classmethod
     def empty(cls, n_steps: int, n: int, nq: int, nv: int) -> History:
@@ -108,7 +110,7 @@ class History:
         joint = lambda: np.zeros((n_steps, n))  # noqa: E731
         return cls(
             np.zeros(n_steps), joint(), joint(), joint(), joint(), joint(), joint(),
-            np.zeros((n_steps, nq)), np.zeros((n_steps, nv)), np.zeros(n_steps),
+            np.zeros((n_steps, nq)), np.zeros((n_steps, nv)), np.zeros(n_steps), np.full(n_steps, np.nan),
         )  # fmt: skip
 
     def truncated(self, n: int) -> History:
@@ -161,7 +163,7 @@ def controller_model_for(env: ArmEnv, config: RunConfig) -> RobotModel:
     if not error:
         return env.robot_model()
     rng = np.random.default_rng([config.seed, _MODEL_ERROR_STREAM])
-    return RobotModel.perturbed(env.nominal_model, env.joint_names, error, rng)
+    return perturbed_robot_model_for(env.nominal_model, env.joint_names, error, rng)
 
 
 def run_episode(
@@ -202,6 +204,7 @@ def run_episode(
             history.q[k], history.qd[k], history.tau[k] = q, qd, applied
             history.q_ref[k], history.qd_ref[k], history.qdd_ref[k] = obs["q_ref"], obs["qd_ref"], obs["qdd_ref"]
             history.qpos[k], history.qvel[k] = data.qpos, data.qvel
+            history.loop_closure_error[k] = info.get("loop_closure_error", np.nan)
             if recorder is not None:
                 recorder.log_step(
                     data, q=q, qd=qd, tau=applied, q_ref=obs["q_ref"], qd_ref=obs["qd_ref"],
@@ -221,6 +224,7 @@ def run_episode(
     metrics = episode_metrics(
         history.t, history.q, history.qd, history.q_ref, history.tau,
         env.torque_limit, history.act_time, env.control_period, env.joint_speed_limit,
+        history.loop_closure_error,
     )  # fmt: skip
     if recorder is not None:
         recorder.close(summary={"metrics": metrics, "diverged": diverged, "reason": reason, "steps": steps})

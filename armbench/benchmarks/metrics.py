@@ -80,6 +80,7 @@ def episode_metrics(
     act_time: np.ndarray,
     control_period: float,
     speed_limit: np.ndarray | None = None,
+    loop_closure_error: np.ndarray | None = None,
 ) -> dict[str, float]:
     """Returns the standard metrics of one episode.
 
@@ -89,11 +90,14 @@ def episode_metrics(
         act_time: wall time of each ``controller.act`` call, shape (N,), s.
         control_period: s.
         speed_limit: joint speed limits, shape (n,), or None when the robot has none.
+        loop_closure_error: the closed chain's loop gap per sample, shape (N,), m (None or NaN: none).
     """
     if len(t) == 0:
         return {}
     mean_act = float(np.mean(act_time))
     extra = {} if speed_limit is None else {"speed_violation_ratio": speed_violation_ratio(qd, speed_limit)}
+    if loop_closure_error is not None and not np.isnan(loop_closure_error).all():
+        extra["max_loop_closure_error"] = float(np.nanmax(loop_closure_error))
     return {
         "rms_error": rms_error(q, q_ref),
         "max_error": max_error(q, q_ref),
@@ -121,4 +125,5 @@ METRIC_UNITS: Mapping[str, str] = {
     "act_time_max": "s",
     "act_time_ratio": "-",
     "speed_violation_ratio": "-",
+    "max_loop_closure_error": "m",
 }

@@ -11,6 +11,8 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.envs.mujoco import MujocoEnv
 
+from armbench.controllers.closed_chain_model import ClosedChainRobotModel, robot_model_for
+from armbench.controllers.loop_closures import LoopClosures
 from armbench.controllers.robot_model import RobotModel
 from armbench.envs.plant import build_plant_spec
 from armbench.envs.robot_spec import RobotSpec
@@ -201,6 +203,8 @@ class ArmEnv(MujocoEnv):
         limits = self.robot.joint_speed_limits
         self.joint_speed_limit = None if limits is None else np.asarray(limits, dtype=float)
         self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
+        self._closures = LoopClosures(model) if model.neq else None
+        self._closure_solver: ClosedChainRobotModel | None = None
 
     def _home_configuration(self) -> np.ndarray:
         """Returns the controlled joints' positions in the home keyframe, shape (n,)."""
@@ -215,11 +219,19 @@ class ArmEnv(MujocoEnv):
         start = self.task.start
         if self.initial_noise:
             start = start + self.np_random.uniform(-self.initial_noise, self.initial_noise, size=start.shape)
+        if self._closures is not None and not np.array_equal(start, qpos[self.qpos_index]):
+            qpos = self._closed_chain().full_configuration(start)  # the passive joints that close the loops
         qpos[self.qpos_index] = start
         self.set_state(qpos, np.zeros(self.model.nv))
         self._step_index = 0
         self._clipped_total = 0
         return self._get_obs()
+
+    def _closed_chain(self) -> ClosedChainRobotModel:
+        """Returns the plant's closure solver (built on first use, warm-started at home)."""
+        if self._closure_solver is None:
+            self._closure_solver = ClosedChainRobotModel(self.model, self.joint_names)
+        return self._closure_solver
 
     def _get_reset_info(self) -> dict[str, Any]:
         """Returns the info of the start state."""
@@ -291,13 +303,18 @@ class ArmEnv(MujocoEnv):
 
     def _info(self, clipped: int, diverged: bool) -> dict[str, Any]:
         """Returns the per-step info shared by reset and step."""
-        return {
+        info = {
             "time": float(self.data.time),
             "clipped": clipped,
             "clipped_total": self._clipped_total,
             "diverged": diverged,
             "end_effector_position": self.data.site_xpos[self._site_id].copy(),
         }
+        if self._closures is not None:
+            info["loop_closure_error"] = self._closures.gap(self.data)
+        if self.robot.platform_pose is not None:
+            info["platform_pose"] = self.robot.platform_pose(self.data.qpos)
+        return info
 
     # -- conveniences for controllers, runners and recorders ----------------------------------------
 
@@ -315,9 +332,10 @@ class ArmEnv(MujocoEnv):
         """Returns the controlled joints at the home keyframe, shape (n,)."""
         return self._home_configuration()
 
-    def robot_model(self) -> RobotModel:
-        """Returns the exact model of the robot a controller may use (the nominal plant, no scenario)."""
-        return RobotModel(self.nominal_model, self.joint_names)
+    def robot_model(self) -> RobotModel | ClosedChainRobotModel:
+        """Returns the exact model of the robot a controller may use (the nominal plant, no scenario);
+        for a closed chain, its dynamics reduced to the actuated joints."""
+        return robot_model_for(self.nominal_model, self.joint_names)
 
     @property
     def joint_names(self) -> tuple[str, ...]:

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from armbench.envs.task_space import TaskSpace
 
@@ -49,6 +51,8 @@ class RobotSpec:
         home_key: the keyframe each episode starts from.
         scene_file: the scene MJCF inside the asset folder.
         joint_speed_limits: per controlled joint, rad/s or m/s (None if the source gives none).
+        platform_pose: full qpos -> the pose reported as ``info["platform_pose"]`` (closed chains, whose
+            controlled joints do not give the end effector's pose by a closed form).
     """
 
     name: str
@@ -66,6 +70,7 @@ class RobotSpec:
     home_key: str = "home"
     scene_file: str = "scene.xml"
     joint_speed_limits: tuple[float, ...] | None = None
+    platform_pose: Callable[[np.ndarray], np.ndarray] | None = None
 
     @property
     def scene_path(self) -> Path:

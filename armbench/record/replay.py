@@ -15,6 +15,7 @@ from armbench.envs.plant import model_from_bytes
 from armbench.record.errors import LogReadError
 from armbench.record.reader import RunLog
 from armbench.record.schemas import TOPIC_CONTROLLER as CONTROLLER
+from armbench.record.schemas import TOPIC_PLANT as PLANT
 from armbench.record.schemas import TOPIC_REFERENCE as REFERENCE
 from armbench.record.schemas import TOPIC_STATE as STATE
 
@@ -47,9 +48,10 @@ def log_metrics(log: RunLog) -> dict[str, float]:
     model = plant_model(log)
     limit = np.abs(model.actuator_ctrlrange).max(axis=1)
     period = float(settings(log).get("control_period", np.nan))
+    closure = log.topics.get(PLANT, {}).get("loop_closure_error")
     return episode_metrics(
         state["t"][:n], state["q"][:n], state["qd"][:n], reference["q_ref"][:n], state["tau"][:n],
-        limit, act_time[:n], period,
+        limit, act_time[:n], period, loop_closure_error=None if closure is None else closure[:n],
     )  # fmt: skip
 
 
@@ -181,14 +183,14 @@ class Verification:
 def verify(log: RunLog) -> Verification:
     """Re-simulates the run from the attached models and configuration and compares it with the log."""
     from armbench.benchmarks.episode import RunConfig, run_episode
-    from armbench.controllers import RobotModel
+    from armbench.controllers.closed_chain_model import robot_model_for
 
     state = _require(log, STATE)
     config = RunConfig.from_dict(log.config)
     if "controller_model.mjb" not in log.attachments:
         raise LogReadError(f"{log.path}: no controller model attached; cannot re-simulate")
     joints = settings(log).get("joints") or []
-    controller_model = RobotModel(model_from_bytes(log.attachments["controller_model.mjb"]), joints)
+    controller_model = robot_model_for(model_from_bytes(log.attachments["controller_model.mjb"]), joints)
     result = run_episode(config, plant_model=plant_model(log), controller_model=controller_model)
     history = result.history
     n = min(len(state["t"]), result.steps)
