@@ -1,4 +1,4 @@
-"""The ``armbench`` command: list | run | bench | replay | overhead."""
+"""The ``armbench`` command: list | gains | run | bench | replay | overhead."""
 
 from __future__ import annotations
 
@@ -63,6 +63,27 @@ def _command_list(args: argparse.Namespace) -> int:
     print("suites:")
     for name in suite_names():
         print(f"  {name}")
+    return 0
+
+
+def _command_gains(args: argparse.Namespace) -> int:
+    """Prints the default gains of every controller (or one) on a robot, as designed for its bandwidth."""
+    import numpy as np
+
+    from armbench.controllers import controller_names, make_controller
+    from armbench.controllers.base import gain_names
+    from armbench.envs import ArmEnv
+
+    env = ArmEnv(args.robot)
+    print(f"{env.robot.name}: bandwidth {env.robot.bandwidth} rad/s, control period {env.control_period} s, "
+          f"joints {', '.join(env.joint_names)}")  # fmt: skip
+    for name in [args.controller] if args.controller else controller_names():
+        controller = make_controller(name, env)
+        values = []
+        for gain in gain_names(type(controller)):
+            value = np.round(np.asarray(getattr(controller, gain), dtype=float), 4)
+            values.append(f"{gain}={value.tolist()}")
+        print(f"  {name:<24} {' '.join(values) or '(no gains)'}")
     return 0
 
 
@@ -157,6 +178,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     listing = commands.add_parser("list", help="robots, controllers, tasks, scenarios and suites")
     listing.set_defaults(handler=_command_list)
+
+    gains = commands.add_parser("gains", help="default gains of the controllers on a robot")
+    gains.add_argument("robot", help="robot name (armbench list)")
+    gains.add_argument("controller", nargs="?", help="one controller (default: all)")
+    gains.set_defaults(handler=_command_gains)
 
     run = commands.add_parser("run", help="run one episode")
     run.add_argument("robot", help="robot name (armbench list)")

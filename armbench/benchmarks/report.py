@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from collections import defaultdict
 from pathlib import Path
 
 import matplotlib
@@ -13,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from armbench.benchmarks.suite import Suite  # noqa: E402
+from armbench.envs.tasks import TASKS  # noqa: E402
 
 _TABLE_COLUMNS = [
     ("rms_error", "RMS error", 1.0),
@@ -37,61 +37,80 @@ def _sort_key(row: dict[str, str]) -> tuple:
     return (row["robot"], row["scenario"], row["task"], row["label"], int(row["seed"] or 0))
 
 
+def _pivot(rows: list[dict[str, str]], robot: str, suite: Suite) -> list[str]:
+    """Returns a markdown table of one robot: a row per controller, a column per scenario/task, RMS error."""
+    labels, columns, values = _mean_errors(rows, robot, suite)
+    units = next((row.get("joint_units") for row in rows if row["robot"] == robot and row.get("joint_units")), "rad")
+    units = " and ".join(dict.fromkeys(units.split()))
+    lines = [f"### {robot}", "", f"RMS joint error over the episode, {units}; mean over seeds; **bold** = lowest in "
+             "the column; D = diverged (or missing).", ""]  # fmt: skip
+    lines.append("| controller | " + " | ".join(f"{scenario}<br>{task}" for scenario, task in columns) + " |")
+    lines.append("|---|" + "---|" * len(columns))
+    best = [np.nanargmin(column) if not np.isnan(column).all() else -1 for column in values.T]
+    for i, label in enumerate(labels):
+        cells = []
+        for j, value in enumerate(values[i]):
+            text = "D" if np.isnan(value) else f"{value:.2g}"
+            cells.append(f"**{text}**" if best[j] == i else text)
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return lines + [""]
+
+
 def write_markdown(rows: list[dict[str, str]], suite: Suite, path: Path) -> Path:
-    """Writes the suite's table, one row per episode, plus the best controller per robot/scenario/task."""
+    """Writes the suite's report: per robot a controller x (scenario, task) table of RMS errors, then one row
+    per episode with every metric."""
     lines = [f"# armbench suite `{suite.name}`", "", suite.description, ""]
-    lines += ["Errors in rad (m for prismatic joints), torques in N m (N), over the whole episode.", ""]
+    for robot in dict.fromkeys(row["robot"] for row in rows):
+        lines += _pivot(rows, robot, suite)
+    lines += ["## Every episode", "",
+              "Errors in joint units (rad, m for prismatic joints), torques in N m (N), over the whole episode.", ""]  # fmt: skip
     header = ["robot", "scenario", "task", "controller", "seed"] + [title for _, title, _ in _TABLE_COLUMNS]
     lines += ["| " + " | ".join(header + ["diverged"]) + " |", "|" + "---|" * (len(header) + 1)]
     for row in sorted(rows, key=_sort_key):
         cells = [row["robot"], row["scenario"], row["task"], row["label"], row["seed"]]
         cells += [_number(row.get(key, ""), scale) for key, _, scale in _TABLE_COLUMNS]
-        status = "error: " + row["error"] if row.get("error") else ("yes" if row.get("diverged") == "True" else "")
+        status = "error: " + row["error"] if row.get("error") else ("yes: " + row["reason"] if row.get("diverged") == "True" else "")
         lines.append("| " + " | ".join(cells + [status]) + " |")
-    lines += ["", "## Lowest RMS error per robot, scenario and task", ""]
-    lines += ["| robot | scenario | task | best controller | RMS error |", "|---|---|---|---|---|"]
-    best: dict[tuple, tuple[float, str]] = {}
-    for row in rows:
-        if row.get("error") or row.get("diverged") == "True" or not row.get("rms_error"):
-            continue
-        key = (row["robot"], row["scenario"], row["task"])
-        value = float(row["rms_error"])
-        if key not in best or value < best[key][0]:
-            best[key] = (value, row["label"])
-    for key in sorted(best):
-        lines.append(f"| {' | '.join(key)} | {best[key][1]} | {best[key][0]:.3g} |")
     path.write_text("\n".join(lines) + "\n")
     return path
 
 
+def _mean_errors(rows: list[dict[str, str]], robot: str, suite: Suite) -> tuple[list[str], list[tuple], np.ndarray]:
+    """Returns (controller labels, (scenario, task) columns, mean RMS error matrix with NaN for missing or
+    diverged) of one robot, in the suite's order."""
+    robot_rows = [row for row in rows if row["robot"] == robot and not row.get("error")]
+    scenario_order, task_order = list(suite.scenarios), list(TASKS)
+    columns = sorted({(row["scenario"], row["task"]) for row in robot_rows},
+                     key=lambda c: (scenario_order.index(c[0]) if c[0] in scenario_order else 99, task_order.index(c[1])))  # fmt: skip
+    present = {row["label"] for row in robot_rows}
+    labels = [entry.label for entry in suite.controllers if entry.label in present]
+    values = np.full((len(labels), len(columns)), np.nan)
+    for i, label in enumerate(labels):
+        for j, column in enumerate(columns):
+            errors = [float(r["rms_error"]) for r in robot_rows if r["label"] == label and (r["scenario"], r["task"]) == column
+                      and r.get("diverged") != "True" and r.get("rms_error")]  # fmt: skip
+            if errors:
+                values[i, j] = np.mean(errors)
+    return labels, columns, values
+
+
 def write_plots(rows: list[dict[str, str]], suite: Suite, output_dir: Path) -> list[Path]:
-    """Writes one bar chart per robot: RMS error (log scale) per task, one bar per controller."""
-    by_robot: dict[str, list[dict[str, str]]] = defaultdict(list)
-    for row in rows:
-        if row.get("rms_error") and not row.get("error"):
-            by_robot[row["robot"]].append(row)
+    """Writes one heat map per robot: log10 of the RMS error, controllers x (scenario, task), values printed."""
     paths = []
-    for robot, robot_rows in sorted(by_robot.items()):
-        groups = sorted({(row["task"], row["scenario"]) for row in robot_rows})
-        labels = sorted({row["label"] for row in robot_rows})
-        values = np.full((len(labels), len(groups)), np.nan)
-        for i, label in enumerate(labels):
-            for j, group in enumerate(groups):
-                errors = [float(r["rms_error"]) for r in robot_rows if r["label"] == label
-                          and (r["task"], r["scenario"]) == group and r.get("diverged") != "True"]  # fmt: skip
-                if errors:
-                    values[i, j] = np.mean(errors)
-        figure, axes = plt.subplots(figsize=(max(6.0, 1.2 * len(groups) * max(1, len(labels)) / 2), 4))
-        width = 0.8 / max(1, len(labels))
-        for i, label in enumerate(labels):
-            axes.bar(np.arange(len(groups)) + i * width, values[i], width, label=label)
-        axes.set_xticks(np.arange(len(groups)) + 0.4 - width / 2)
-        axes.set_xticklabels([f"{task}\n{scenario}" for task, scenario in groups], fontsize=8)
-        axes.set_yscale("log")
-        axes.set_ylabel("RMS joint error")
-        axes.set_title(f"{robot}: suite {suite.name} (mean over seeds; diverged runs omitted)")
-        axes.legend(fontsize=8, ncol=2)
-        axes.grid(axis="y", which="both", alpha=0.3)
+    for robot in dict.fromkeys(row["robot"] for row in rows if not row.get("error")):
+        labels, columns, values = _mean_errors(rows, robot, suite)
+        if not labels:
+            continue
+        figure, axes = plt.subplots(figsize=(2.0 + 1.05 * len(columns), 1.2 + 0.36 * len(labels)))
+        image = axes.imshow(np.log10(values), cmap="viridis_r", aspect="auto")
+        for (i, j), value in np.ndenumerate(values):
+            text = "D" if np.isnan(value) else f"{value:.1e}"
+            axes.text(j, i, text, ha="center", va="center", fontsize=7, color="white" if np.isnan(value) or
+                      np.log10(value) > np.nanmean(np.log10(values)) else "black")  # fmt: skip
+        axes.set_xticks(range(len(columns)), [f"{task}\n{scenario}" for scenario, task in columns], fontsize=8)
+        axes.set_yticks(range(len(labels)), labels, fontsize=8)
+        figure.colorbar(image, ax=axes, label="log10 RMS joint error")
+        axes.set_title(f"{robot}: suite {suite.name} (D: diverged or missing)", fontsize=10)
         figure.tight_layout()
         path = output_dir / f"{suite.name}_{robot}.png"
         figure.savefig(path, dpi=120)

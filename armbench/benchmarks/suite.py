@@ -18,6 +18,9 @@ kp = [100.0, 20.0]
 
 [task_params.circle]      # optional per-task parameter overrides, for every robot
 radius = 0.05
+
+[scenario_tasks]          # optional: a scenario runs only these tasks (default: the suite's tasks)
+payload = ["sinusoid", "circle"]
 ```
 """
 
@@ -42,7 +45,7 @@ else:  # pragma: no cover
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 _SUITE_KEYS = {"name", "description", "robots", "tasks", "scenarios", "seeds", "controllers", "task_params",
-               "duration"}  # fmt: skip
+               "duration", "scenario_tasks"}  # fmt: skip
 _CONTROLLER_KEYS = {"name", "label", "description", "gains"}
 
 
@@ -77,6 +80,7 @@ class Suite:
     controllers: tuple[ControllerEntry, ...]
     task_params: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     duration: float | None = None
+    scenario_tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     def episodes(self) -> list[Episode]:
         """Returns every episode of the cross product, in a stable order."""
@@ -84,6 +88,8 @@ class Suite:
         for robot in self.robots:
             for task in self.tasks or supported_tasks(robot):
                 for scenario in self.scenarios:
+                    if scenario in self.scenario_tasks and task not in self.scenario_tasks[scenario]:
+                        continue
                     for entry in self.controllers:
                         for seed in self.seeds:
                             config = RunConfig(
@@ -155,6 +161,11 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
     for scenario in scenarios:
         get_scenario(scenario)
     seeds = tuple(int(seed) for seed in raw.get("seeds", [0]))
+    scenario_tasks = {}
+    for scenario, names in raw.get("scenario_tasks", {}).items():
+        if scenario not in scenarios:
+            raise ValueError(f"scenario_tasks names {scenario!r}, which is not in the suite's scenarios {list(scenarios)}")
+        scenario_tasks[scenario] = _names(names, f"tasks of scenario {scenario!r}", list(TASKS))
     return Suite(
         name=str(raw.get("name", default_name)),
         description=str(raw.get("description", "")),
@@ -165,6 +176,7 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
         controllers=_controller_entries(raw.get("controllers", "all")),
         task_params=dict(raw.get("task_params", {})),
         duration=raw.get("duration"),
+        scenario_tasks=scenario_tasks,
     )
 
 

@@ -41,30 +41,29 @@ class _ModelBasedPD(PD):
 
 @register_controller("feedforward")
 @dataclass
-class PrecomputedFeedforward(_ModelBasedPD):
+class PrecomputedFeedforward:
     """tau = M(q_ref) qdd_ref + C(q_ref, qd_ref) qd_ref + g(q_ref) (Table 2.1 #4): open loop, no feedback.
 
-    The torque depends on the reference only, so it can be computed before the run; any model error or
-    disturbance goes uncorrected. The PD gains are unused (zero by default).
+    The torque depends on the reference only, so it can be computed before the run; any model error,
+    disturbance or initial error goes uncorrected. It has no gains.
     """
 
+    name: ClassVar[str]
     description: ClassVar[str] = "open-loop inverse dynamics along the reference (precomputable)"
-    kp: Any = 0.0
-    kd: Any = 0.0
 
-    @classmethod
-    def design_gains(cls, context: Any) -> dict[str, Any]:
-        """Returns no gains: the law is open loop."""
-        return {}
-
-    def model_torque(self, obs: Observation) -> np.ndarray:
-        """Returns the inverse dynamics of the reference."""
-        return self.model.inverse_dynamics(obs["q_ref"], obs["qd_ref"], obs["qdd_ref"])
+    def reset(self, model: RobotModel, period: float) -> None:
+        """Keeps the model."""
+        self.model = model
+        self._model_torque = np.zeros(model.n)
 
     def act(self, obs: Observation) -> np.ndarray:
-        """Returns the reference's inverse dynamics alone."""
-        self._model_torque = self.model_torque(obs)
+        """Returns the reference's inverse dynamics, whatever the measured state."""
+        self._model_torque = self.model.inverse_dynamics(obs["q_ref"], obs["qd_ref"], obs["qdd_ref"])
         return self._model_torque
+
+    def signals(self) -> dict[str, Any]:
+        """Returns the model-based torque, N m."""
+        return {"model_torque": self._model_torque}
 
 
 @register_controller("pd_feedforward")

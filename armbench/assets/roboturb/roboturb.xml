@@ -4,8 +4,8 @@
     geometry was rebuilt from, and sources every number or marks it "assumption". -->
   <compiler angle="radian" autolimits="true"/>
 
-  <!-- README "Timestep": over 1 s of random torques updated every step, implicitfast at 1 ms stays within
-    2.1e-3 rad of a 0.025 ms RK4 reference (RK4 at 1 ms: 7.3e-4; the zero-order hold dominates both).
+  <!-- README "Timestep": over 1 s of random torques updated every step, RK4 at 1 ms stays within
+    7.3e-4 rad of a 0.025 ms RK4 reference (implicitfast: 2.1e-3; the zero-order hold dominates both).
     The thesis's statics have no contacts; the model has none either. -->
   <option timestep="0.001" integrator="RK4" gravity="0 0 -9.81">
     <flag contact="disable"/>
