@@ -267,11 +267,6 @@ class ArmEnv(MujocoEnv):
         w_tracking, w_effort = self._reward_weights
         reward = -(w_tracking * tracking + w_effort * effort)
         info = self._info(clipped=clipped, diverged=diverged)
-        if self.joint_speed_limit is not None:
-            exceeded = int(np.count_nonzero(np.abs(self.data.qvel[self.dof_index]) > self.joint_speed_limit))
-            self._speed_violations_total += exceeded
-            info["speed_limit_exceeded"] = exceeded
-            info["speed_limit_exceeded_total"] = self._speed_violations_total
         info["reward_tracking"] = -w_tracking * tracking
         info["reward_effort"] = -w_effort * effort
         truncated = self._step_index >= self.n_steps
@@ -310,6 +305,11 @@ class ArmEnv(MujocoEnv):
             "diverged": diverged,
             "end_effector_position": self.data.site_xpos[self._site_id].copy(),
         }
+        if self.joint_speed_limit is not None:
+            exceeded = int(np.count_nonzero(np.abs(self.data.qvel[self.dof_index]) > self.joint_speed_limit))
+            self._speed_violations_total += exceeded
+            info["speed_limit_exceeded"] = exceeded
+            info["speed_limit_exceeded_total"] = self._speed_violations_total
         if self._closures is not None:
             info["loop_closure_error"] = self._closures.gap(self.data)
         if self.robot.platform_pose is not None:

@@ -93,3 +93,13 @@ def test_diverging_controller_ends_the_episode_without_raising(monkeypatch):
     monkeypatch.setitem(base._REGISTRY, "returns_nan", ReturnsNaN)
     result = run_episode(RunConfig("planar_2r", "returns_nan", "step", duration=0.1))
     assert result.diverged and "controller returned" in result.reason and result.steps == 0
+
+
+@pytest.mark.parametrize("robot", ["planar_2r", "puma560", "parallel_3rrr", "roboturb_planar", "roboturb"])
+def test_every_robot_logs_and_re_simulates_exactly(robot, tmp_path):
+    """A short logged run of each robot reads back and re-simulates with zero difference."""
+    path = tmp_path / "run.mcap"
+    run_episode(RunConfig(robot, "pd_plus", "sinusoid", duration=0.1), log_path=path)
+    log = read_log(path)
+    assert log.outcome["status"] == "completed"
+    assert verify(log).identical
