@@ -10,6 +10,7 @@ import numpy as np
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
 from armbench.controllers.robot_model import RobotModel
+from armbench.controllers.sliding_surface import sliding_reference
 
 # Floors of the adaptation-gain scale per parameter kind (kg, kg m, kg m^2, kg m^2): a parameter whose
 # initial estimate is zero (a product of inertia, say) still adapts at a sensible rate.
@@ -81,12 +82,8 @@ class SlotineLi:
 
     def act(self, obs: Observation) -> np.ndarray:
         """Returns Y theta_hat - K_D s, then steps theta_hat along -Gamma Y' s."""
-        q, qd = obs["q"], obs["qd"]
-        e, de = obs["q_ref"] - q, obs["qd_ref"] - qd
-        qd_r = obs["qd_ref"] + self.sliding_rate * e
-        qdd_r = obs["qdd_ref"] + self.sliding_rate * de
-        self._s = qd - qd_r
-        regressor = self.model.regressor(q, qd, qd_r, qdd_r)
+        qd_r, qdd_r, self._s = sliding_reference(obs, self.sliding_rate)
+        regressor = self.model.regressor(obs["q"], obs["qd"], qd_r, qdd_r)
         tau = regressor @ self.theta_hat - self.kd * self._s
         self.theta_hat = self.theta_hat - self.period * self.gamma * (regressor.T @ self._s)
         if self.parameter_bound > 0:

@@ -14,6 +14,7 @@ import numpy as np
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.pd import PD
 from armbench.controllers.robot_model import RobotModel
+from armbench.controllers.sliding_surface import sliding_reference
 
 
 @dataclass
@@ -109,7 +110,5 @@ class PDCompensation(_ModelBasedPD):
     def model_torque(self, obs: Observation) -> np.ndarray:
         """Returns M(q)(qdd_ref + L de) + C(q, qd)(qd_ref + L e) + g(q)."""
         q, qd = obs["q"], obs["qd"]
-        rate = self.kp / self.kd
-        e, de = obs["q_ref"] - q, obs["qd_ref"] - qd
-        model = self.model
-        return model.mass_matrix(q) @ (obs["qdd_ref"] + rate * de) + model.coriolis(q, qd, obs["qd_ref"] + rate * e) + model.gravity(q)
+        qd_r, qdd_r, _ = sliding_reference(obs, self.kp / self.kd)
+        return self.model.mass_matrix(q) @ qdd_r + self.model.coriolis(q, qd, qd_r) + self.model.gravity(q)

@@ -10,6 +10,7 @@ import numpy as np
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
 from armbench.controllers.robot_model import RobotModel
+from armbench.controllers.sliding_surface import sliding_reference
 
 
 def parameter_error_bound(model_error: float) -> float:
@@ -77,12 +78,9 @@ class SlidingMode:
 
     def act(self, obs: Observation) -> np.ndarray:
         """Returns the model torque along the sliding reference minus K sat(s / Phi)."""
-        q, qd = obs["q"], obs["qd"]
-        e, de = obs["q_ref"] - q, obs["qd_ref"] - qd
-        qd_r = obs["qd_ref"] + self.sliding_rate * e
-        qdd_r = obs["qdd_ref"] + self.sliding_rate * de
-        self._s = qd - qd_r
-        regressor = self.model.regressor(q, qd, qd_r, qdd_r)
+        qd = obs["qd"]
+        qd_r, qdd_r, self._s = sliding_reference(obs, self.sliding_rate)
+        regressor = self.model.regressor(obs["q"], qd, qd_r, qdd_r)
         dry, viscous = self._friction_bound
         self._gain = (
             np.abs(regressor) @ (self.parameter_error * np.abs(self.theta_hat)) + dry + viscous * np.abs(qd) + self.reaching_margin

@@ -71,11 +71,13 @@ class Task:
 
     Attributes:
         home: start configuration of the robot, shape (n,), joint units.
+        duration: the episode length this task is designed for, s.
     """
 
     name: ClassVar[str]
     description: ClassVar[str]
     home: np.ndarray
+    duration: float = 3.0
 
     @property
     def start(self) -> np.ndarray:
@@ -85,7 +87,7 @@ class Task:
     @property
     def default_duration(self) -> float:
         """Returns the episode length this task is designed for, s."""
-        raise NotImplementedError
+        return self.duration
 
     def reference(self, t: np.ndarray) -> Reference:
         """Returns the reference at times t, shape (N,), s."""
@@ -127,12 +129,7 @@ class SetPointStep(_PointToPoint):
 
     name: ClassVar[str] = "step"
     description: ClassVar[str] = "set-point step to home + offset at t = 0"
-    duration: float = 3.0
 
-    @property
-    def default_duration(self) -> float:
-        """Returns the episode length, s."""
-        return self.duration
 
     def reference(self, t: np.ndarray) -> Reference:
         """Returns the constant goal home + offset with zero velocity and acceleration."""
@@ -148,6 +145,7 @@ class QuinticPointToPoint(_PointToPoint):
     description: ClassVar[str] = "rest-to-rest quintic polynomial from start to home + offset, then hold"
     move_time: float = 2.0
     hold_time: float = 1.0
+    duration: float | None = None  # None: move_time + hold_time
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -156,8 +154,8 @@ class QuinticPointToPoint(_PointToPoint):
 
     @property
     def default_duration(self) -> float:
-        """Returns the move plus hold time, s."""
-        return self.move_time + self.hold_time
+        """Returns the duration if given, else the move plus hold time, s."""
+        return self.duration if self.duration is not None else self.move_time + self.hold_time
 
     def reference(self, t: np.ndarray) -> Reference:
         """Returns start + s(t) (goal - start), s = 10 u^3 - 15 u^4 + 6 u^5, u = t / move_time."""
@@ -188,10 +186,6 @@ class JointSinusoid(Task):
         self.amplitude = _per_joint(self.amplitude, n, "amplitude")
         self.frequency = _per_joint(self.frequency, n, "frequency")
 
-    @property
-    def default_duration(self) -> float:
-        """Returns the episode length, s."""
-        return self.duration
 
     def reference(self, t: np.ndarray) -> Reference:
         """Returns the sinusoid and its analytic derivatives."""
@@ -272,10 +266,6 @@ class CartesianCircle(CartesianPath):
     ramp_time: float = 0.5
     duration: float = 4.0
 
-    @property
-    def default_duration(self) -> float:
-        """Returns the episode length, s."""
-        return self.duration
 
     def path(self, t: np.ndarray) -> np.ndarray:
         """Returns the circle: centre one radius behind home along the first plane axis."""
@@ -298,10 +288,6 @@ class CartesianLine(CartesianPath):
     ramp_time: float = 0.5
     duration: float = 4.0
 
-    @property
-    def default_duration(self) -> float:
-        """Returns the episode length, s."""
-        return self.duration
 
     def path(self, t: np.ndarray) -> np.ndarray:
         """Returns home + displacement (1 - cos phi) / 2 with the smoothly ramped phase phi."""

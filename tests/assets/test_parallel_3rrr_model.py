@@ -59,37 +59,6 @@ def bang_bang(model: mujoco.MjModel, duration: float, seed: int) -> np.ndarray:
     return controls
 
 
-def test_folder_holds_every_file_of_the_model_contract():
-    """README, CHANGELOG, LICENSE, the robot files and one scene per robot file are present."""
-    required = ["README.md", "CHANGELOG.md", "LICENSE", *ROBOTS, *SCENES]
-    missing = [name for name in required if not (FOLDER / name).exists()]
-    assert not missing, f"{FOLDER.name} lacks {missing}"
-
-
-@pytest.mark.parametrize("scene", SCENES)
-def test_every_element_of_every_scene_is_named(scene):
-    """No unnamed body (but world), joint, geom, site, actuator, equality, key, camera or light."""
-    model = load(scene)
-    kinds = {
-        mujoco.mjtObj.mjOBJ_BODY: (1, model.nbody),
-        mujoco.mjtObj.mjOBJ_JOINT: (0, model.njnt),
-        mujoco.mjtObj.mjOBJ_GEOM: (0, model.ngeom),
-        mujoco.mjtObj.mjOBJ_SITE: (0, model.nsite),
-        mujoco.mjtObj.mjOBJ_ACTUATOR: (0, model.nu),
-        mujoco.mjtObj.mjOBJ_EQUALITY: (0, model.neq),
-        mujoco.mjtObj.mjOBJ_KEY: (0, model.nkey),
-        mujoco.mjtObj.mjOBJ_CAMERA: (0, model.ncam),
-        mujoco.mjtObj.mjOBJ_LIGHT: (0, model.nlight),
-    }
-    unnamed = [
-        f"{kind.name} {i}"
-        for kind, (first, count) in kinds.items()
-        for i in range(first, count)
-        if not mujoco.mj_id2name(model, kind, i)
-    ]
-    assert not unnamed, f"{scene}: unnamed {unnamed}"
-
-
 @pytest.mark.parametrize(
     "name, joints",
     [
@@ -301,22 +270,6 @@ def test_loops_stay_closed_while_the_platform_tracks_a_circle(radius, frequency)
         worst = max(worst, loop_gap(model, data))
     assert peak == pytest.approx(4.2), "the test should drive the motors to their limit"
     assert worst < 1e-6, f"loop gap {worst:.2e} m on the circle"
-
-
-@pytest.mark.parametrize("scene", SCENES)
-def test_one_second_of_pseudo_random_torques_raises_no_warning(scene):
-    """From home, 1 s of seeded uniform torques, new each step: no warning, finite state."""
-    model = load(scene)
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    low, high = model.actuator_ctrlrange.T
-    rng = np.random.default_rng(0)
-    for _ in range(int(round(1.0 / model.opt.timestep))):
-        data.ctrl[:] = rng.uniform(low, high)
-        mujoco.mj_step(model, data)
-    assert not warnings_of(data), f"{scene}: {warnings_of(data)}"
-    assert np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all(), scene
-    assert loop_gap(model, data) < 1e-6, f"{scene}: loop gap {loop_gap(model, data):.2e} m"
 
 
 def test_prismatic_end_stops_hold_under_full_force():

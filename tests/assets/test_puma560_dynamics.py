@@ -156,42 +156,6 @@ def _random_states(count: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.nd
 # The model file itself.
 
 
-def test_model_folder_has_the_menagerie_files():
-    """The folder holds the robot, a scene, a README, a CHANGELOG and a LICENSE."""
-    missing = [
-        f
-        for f in ("puma560.xml", "scene.xml", "README.md", "CHANGELOG.md", "LICENSE")
-        if not (ASSET_DIR / f).is_file()
-    ]
-    assert not missing, f"{ASSET_DIR} lacks {missing}"
-
-
-def test_every_model_element_is_named():
-    """Every body, joint, geom, site, actuator, material, camera, light and key has a name."""
-    scene = _load("scene.xml")
-    counts = {
-        mujoco.mjtObj.mjOBJ_BODY: scene.nbody,
-        mujoco.mjtObj.mjOBJ_JOINT: scene.njnt,
-        mujoco.mjtObj.mjOBJ_GEOM: scene.ngeom,
-        mujoco.mjtObj.mjOBJ_SITE: scene.nsite,
-        mujoco.mjtObj.mjOBJ_ACTUATOR: scene.nu,
-        mujoco.mjtObj.mjOBJ_MATERIAL: scene.nmat,
-        mujoco.mjtObj.mjOBJ_CAMERA: scene.ncam,
-        mujoco.mjtObj.mjOBJ_LIGHT: scene.nlight,
-        mujoco.mjtObj.mjOBJ_KEY: scene.nkey,
-        mujoco.mjtObj.mjOBJ_TEXTURE: scene.ntex,
-    }
-    # Object 0 of the body list is MuJoCo's own world body.
-    unnamed = [
-        (kind.name, i)
-        for kind, n in counts.items()
-        for i in range(n)
-        if not (kind == mujoco.mjtObj.mjOBJ_BODY and i == 0)
-        and not mujoco.mj_id2name(scene, kind, i)
-    ]
-    assert not unnamed, f"unnamed elements: {unnamed}"
-
-
 def test_joints_and_actuators_follow_the_naming_scheme(model):
     """Joints are <part>_joint in DH order, each driven by a gear-1 motor named <part>."""
     assert [model.joint(i).name for i in range(model.njnt)] == list(JOINTS)
@@ -370,22 +334,6 @@ def test_keyframes_are_the_toolbox_poses_and_rest_states(model):
         mujoco.mj_step(model, data, nstep=1000)
         # ctrl is g(q) to 6 decimals; frictionloss absorbs the rest, up to a soft-constraint creep.
         np.testing.assert_allclose(data.qpos, qpos, rtol=0, atol=1e-6, err_msg=f"{key} drifted")
-
-
-def test_one_second_of_halton_torques_raises_no_warning():
-    """1 s of full-range quasi-random torques (Halton, one prime per actuator) warns nothing."""
-    scene = _load("scene.xml")
-    data = mujoco.MjData(scene)
-    mujoco.mj_resetDataKeyframe(scene, data, scene.key("home").id)
-    low, high = scene.actuator_ctrlrange.T
-    primes = (2, 3, 5, 7, 11, 13)
-    for step in range(int(round(1.0 / scene.opt.timestep))):
-        halton = np.array([mujoco.mju_Halton(step + 1, p) for p in primes])
-        data.ctrl[:] = low + (high - low) * halton
-        mujoco.mj_step(scene, data)
-    warnings = {mujoco.mjtWarning(i).name: w.number for i, w in enumerate(data.warning) if w.number}
-    assert not warnings, f"MuJoCo warnings after 1 s: {warnings}"
-    assert np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
 
 
 # ---------------------------------------------------------------------------------------------

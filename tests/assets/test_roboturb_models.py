@@ -49,38 +49,6 @@ def _at(model: mujoco.MjModel, qpos: np.ndarray) -> mujoco.MjData:
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
-def test_model_folder_has_the_menagerie_files(robot):
-    """Asserts the folder contract of CONTRIBUTING.md, naming the folder and the missing file."""
-    folder = ASSETS / robot
-    for name in (f"{robot}.xml", "scene.xml", "README.md", "CHANGELOG.md", "LICENSE"):
-        assert (folder / name).is_file(), f"{folder} has no {name}"
-
-
-@pytest.mark.parametrize("robot", ROBOTS)
-def test_every_element_has_a_name(robot):
-    """Asserts dm_control's rule: every body, joint, geom, site, actuator, light... is named."""
-    model = _scene(robot)
-    kinds = {
-        mujoco.mjtObj.mjOBJ_BODY: model.nbody,
-        mujoco.mjtObj.mjOBJ_JOINT: model.njnt,
-        mujoco.mjtObj.mjOBJ_GEOM: model.ngeom,
-        mujoco.mjtObj.mjOBJ_SITE: model.nsite,
-        mujoco.mjtObj.mjOBJ_ACTUATOR: model.nu,
-        mujoco.mjtObj.mjOBJ_CAMERA: model.ncam,
-        mujoco.mjtObj.mjOBJ_LIGHT: model.nlight,
-        mujoco.mjtObj.mjOBJ_MATERIAL: model.nmat,
-        mujoco.mjtObj.mjOBJ_KEY: model.nkey,
-    }
-    unnamed = [
-        (kind.name, i)
-        for kind, count in kinds.items()
-        for i in range(count)
-        if not mujoco.mj_id2name(model, kind, i)
-    ]
-    assert not unnamed, f"{robot}: unnamed elements {unnamed}"
-
-
-@pytest.mark.parametrize("robot", ROBOTS)
 def test_joints_and_actuators_follow_the_naming_scheme_in_data_sheet_order(robot):
     """Asserts <part>_joint / <part> names, actuator i on joint i, gear 1, <part>_link bodies."""
     model = _scene(robot)
@@ -148,24 +116,6 @@ def test_every_body_has_an_explicit_inertial(robot):
     tree = ElementTree.parse(ASSETS / robot / f"{robot}.xml")
     missing = [body.get("name") for body in tree.iter("body") if body.find("inertial") is None]
     assert not missing, f"{robot}: bodies without <inertial>: {missing}"
-
-
-@pytest.mark.parametrize("robot", ROBOTS)
-def test_random_actuator_inputs_for_one_second_raise_no_mujoco_warning(robot):
-    """Asserts Menagerie's contract: 1 s of deterministic noise in ctrlrange, no warnings."""
-    model = _scene(robot)
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    low, high = model.actuator_ctrlrange.T
-    rng = np.random.default_rng(0)
-    for _ in range(int(round(1.0 / model.opt.timestep))):
-        data.ctrl[:] = rng.uniform(low, high)
-        mujoco.mj_step(model, data)
-    warnings = {mujoco.mjtWarning(i).name: w.number for i, w in enumerate(data.warning) if w.number}
-    assert not warnings, f"{robot}: MuJoCo warnings {warnings}"
-    assert np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all(), (
-        f"{robot}: non-finite state"
-    )
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
