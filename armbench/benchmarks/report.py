@@ -58,7 +58,8 @@ def _pivot(rows: list[dict[str, str]], robot: str, suite: Suite) -> list[str]:
 
 def write_markdown(rows: list[dict[str, str]], suite: Suite, path: Path) -> Path:
     """Writes the suite's report: per robot a controller x (scenario, task) table of RMS errors, then one row
-    per episode with every metric."""
+    per episode with every metric.
+    """
     lines = [f"# armbench suite `{suite.name}`", "", suite.description, ""]
     for robot in dict.fromkeys(row["robot"] for row in rows):
         lines += _pivot(rows, robot, suite)
@@ -77,7 +78,8 @@ def write_markdown(rows: list[dict[str, str]], suite: Suite, path: Path) -> Path
 
 def _mean_errors(rows: list[dict[str, str]], robot: str, suite: Suite) -> tuple[list[str], list[tuple], np.ndarray]:
     """Returns (controller labels, (scenario, task) columns, mean RMS error matrix with NaN for missing or
-    diverged) of one robot, in the suite's order."""
+    diverged) of one robot, in the suite's order.
+    """
     robot_rows = [row for row in rows if row["robot"] == robot and not row.get("error")]
     scenario_order, task_order = list(suite.scenarios), list(TASKS)
     columns = sorted({(row["scenario"], row["task"]) for row in robot_rows},

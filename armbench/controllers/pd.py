@@ -143,7 +143,8 @@ class PDGravity(PD):
 @dataclass
 class PDPrecomputedGravity(PDGravity):
     """tau = Kp e + Kd de + g(q_ref) (Table 2.1 #6): gravity along the desired path, so it can be tabulated
-    before the run; it equals PD+gravity at a reached set point."""
+    before the run; it equals PD+gravity at a reached set point.
+    """
 
     description: ClassVar[str] = "PD plus gravity g(q_ref) along the reference (precomputable)"
 

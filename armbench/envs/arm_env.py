@@ -50,7 +50,7 @@ class ArmEnv(MujocoEnv):
     ## Description
     The plant is a validated MJCF model of one of armbench's robots (``armbench list`` shows them), driven
     by torque (or force) motors in physical units. Each episode follows the reference of a *task* (set-point
-    step, quintic point-to-point, joint sinusoid, Cartesian circle or line) on a plant condition given by a
+    step, quintic point-to-point, joint sinusoid, task-space set point, circle or line) on a plant condition given by a
     *scenario* (nominal, payload, sensor noise, ...). The env is the plant only: the controller is yours,
     or one of ``armbench.controllers``.
 
@@ -87,7 +87,7 @@ class ArmEnv(MujocoEnv):
     | Parameter | Type | Default | Description |
     |---|---|---|---|
     | `robot` | str or RobotSpec | | robot name (`armbench list`) |
-    | `task` | str | `"step"` | `step`, `quintic`, `sinusoid`, `circle`, `line` |
+    | `task` | str | `"step"` | `step`, `quintic`, `sinusoid`, `pose_step`, `circle`, `line` |
     | `scenario` | str or Scenario | `"nominal"` | plant condition |
     | `task_params` | dict | `None` | overrides of the task's parameters |
     | `duration` | float | `None` | episode length, s (None: the task's default) |
@@ -334,7 +334,8 @@ class ArmEnv(MujocoEnv):
 
     def robot_model(self) -> RobotModel | ClosedChainRobotModel:
         """Returns the exact model of the robot a controller may use (the nominal plant, no scenario);
-        for a closed chain, its dynamics reduced to the actuated joints."""
+        for a closed chain, its dynamics reduced to the actuated joints.
+        """
         return robot_model_for(self.nominal_model, self.joint_names)
 
     @property

@@ -88,7 +88,8 @@ SCENARIOS: dict[str, Scenario] = {
 
 def combine(first: Scenario, second: Scenario) -> Scenario:
     """Returns the scenario that applies both (payloads add, friction factors multiply, noises and model
-    errors take the larger)."""
+    errors take the larger).
+    """
     return Scenario(
         name=f"{first.name}+{second.name}",
         description=f"{first.description}; {second.description}",

@@ -296,8 +296,24 @@ class CartesianLine(CartesianPath):
         return self.home_pose + 0.5 * (1.0 - np.cos(phi))[:, None] * displacement
 
 
+@dataclass
+class CartesianSetPoint(CartesianPath):
+    """A task-space step: the reference jumps at t = 0 to the joints that put the tool (or the platform) at
+    the home pose + offset, and stays there."""
+
+    name: ClassVar[str] = "pose_step"
+    description: ClassVar[str] = "task-space set point: home pose + offset from t = 0 (inverse kinematics)"
+    offset: Any = 0.02
+
+    def path(self, t: np.ndarray) -> np.ndarray:
+        """Returns the constant goal pose."""
+        offset = _per_joint(self.offset, self.task_space.dimension, "offset")
+        return np.tile(self.home_pose + offset, (len(t), 1))
+
+
 TASKS: dict[str, type[Task]] = {
-    cls.name: cls for cls in (SetPointStep, QuinticPointToPoint, JointSinusoid, CartesianCircle, CartesianLine)
+    cls.name: cls
+    for cls in (SetPointStep, QuinticPointToPoint, JointSinusoid, CartesianSetPoint, CartesianCircle, CartesianLine)
 }
 
 

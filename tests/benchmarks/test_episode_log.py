@@ -30,7 +30,7 @@ def test_logged_arrays_equal_the_episode_history(tmp_path):
 
 
 def test_fresh_run_re_simulates_with_zero_difference(tmp_path):
-    """replay --verify of a fresh run reproduces every logged state and torque exactly."""
+    """Replay --verify of a fresh run reproduces every logged state and torque exactly."""
     path = tmp_path / "run.mcap"
     run_episode(RunConfig("planar_2r", "pd_gravity", "sinusoid", scenario="sensor_noise", seed=4,
                           duration=0.5), log_path=path)  # fmt: skip

@@ -22,8 +22,9 @@ def wrong_model(robot, error=0.3, seed=0):
 
 @pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
 def test_computed_torque_with_the_exact_model_gives_linear_error_dynamics(robot, scenario):
-    """e'' + Kd e' + Kp e = 0 holds exactly at each sampling instant (plant forward dynamics), and over
-    each zero-order-hold interval the residual is first order in the period: it halves when T halves."""
+    """E'' + Kd e' + Kp e = 0 holds exactly at each sampling instant (plant forward dynamics), and over
+    each zero-order-hold interval the residual is first order in the period: it halves when T halves.
+    """
     residuals = {}
     for period in (0.001, 0.0005):
         trace = run_closed_loop(robot, "computed_torque", "sinusoid", scenario=scenario, duration=1.0,
@@ -49,7 +50,8 @@ def test_computed_torque_with_the_exact_model_gives_linear_error_dynamics(robot,
 @pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
 def test_pd_plus_lyapunov_function_does_not_increase(robot, scenario):
     """V = 1/2 de' M(q) de + 1/2 e' Kp e (Paden-Panja) decreases along a run from a perturbed start; the only
-    increases are sampling effects below 1e-6 V(0)."""
+    increases are sampling effects below 1e-6 V(0).
+    """
     trace = run_closed_loop(robot, "pd_plus", "sinusoid", scenario=scenario, duration=3.0, initial_noise=0.1)
     plant = RobotModel(trace.env.model, trace.env.joint_names)
     e, de = trace.q_ref - trace.q, trace.qd_ref - trace.qd
@@ -63,7 +65,8 @@ def test_pd_plus_lyapunov_function_does_not_increase(robot, scenario):
 @pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
 def test_slotine_li_lyapunov_function_does_not_increase(robot, scenario):
     """V = 1/2 s' M(q) s + 1/2 theta_err' Gamma^-1 theta_err (Slotine-Li) decreases along a run that starts
-    from a 30 % wrong model; the only increases are sampling effects below 1e-3 V(0) per step."""
+    from a 30 % wrong model; the only increases are sampling effects below 1e-3 V(0) per step.
+    """
     trace = run_closed_loop(robot, "adaptive", "sinusoid", scenario=scenario, duration=3.0, model=wrong_model(robot))
     plant = RobotModel(trace.env.model, trace.env.joint_names)
     law = trace.controller
@@ -78,7 +81,8 @@ def test_slotine_li_lyapunov_function_does_not_increase(robot, scenario):
 
 def test_adaptive_law_learns_a_30_percent_wrong_puma_model_under_persistent_excitation():
     """On the frictionless PUMA with a 30 % wrong model and six incommensurate sinusoids (0.37-0.92 Hz), the
-    RMS error of the last second is below a tenth of the first second's, and the estimates stay bounded."""
+    RMS error of the last second is below a tenth of the first second's, and the estimates stay bounded.
+    """
     frequencies = (1.5 * np.array([0.25, 0.31, 0.37, 0.43, 0.53, 0.61])).tolist()
     trace = run_closed_loop("puma560", "adaptive", "sinusoid", scenario="model_error+friction_off", duration=30.0,
                             model=wrong_model("puma560"), task_params={"frequency": frequencies})  # fmt: skip
@@ -104,7 +108,8 @@ def test_parameter_projection_keeps_the_estimates_in_their_box():
 @pytest.mark.parametrize("task", ["step", "sinusoid"])
 def test_sliding_variable_stays_in_the_boundary_layer_after_reaching_it(robot, task):
     """With a 30 % wrong model (and, on the PUMA, the plant's friction), once |s_i| <= Phi_i for every joint
-    it stays there: the switching gain from the stated bounds dominates the model error."""
+    it stays there: the switching gain from the stated bounds dominates the model error.
+    """
     trace = run_closed_loop(robot, "sliding_mode", task, model=wrong_model(robot), initial_noise=0.05)
     s = np.abs(np.array([signals["s"] for signals in trace.signals]))
     layer = np.array([signals["boundary_layer"] for signals in trace.signals])
@@ -118,7 +123,8 @@ def test_sliding_variable_stays_in_the_boundary_layer_after_reaching_it(robot, t
 @pytest.mark.parametrize("robot", ["planar_2r", "puma560"])
 def test_on_the_model_error_scenario_adaptation_beats_a_wrong_computed_torque(robot):
     """Computed torque with the wrong model tracks worse than with the right one, and Slotine-Li, which
-    starts from the same wrong model, beats it over a long run."""
+    starts from the same wrong model, beats it over a long run.
+    """
     def rms(controller, scenario):
         return run_episode(RunConfig(robot, controller, "sinusoid", scenario=scenario, duration=15.0)).metrics["rms_error"]
 

@@ -31,7 +31,7 @@ class ConstantTorque:
 
 
 def test_builtin_laws_are_registered():
-    """pd and pd_gravity are available by name."""
+    """Pd and pd_gravity are available by name."""
     assert {"pd", "pd_gravity"} <= set(controller_names())
 
 
@@ -59,7 +59,7 @@ def test_third_party_controller_plugs_in_through_the_entry_point_group(monkeypat
 
 
 def test_default_pd_gains_follow_the_documented_design_rule():
-    """kp = M_ii(home) w^2 and kd = 2 M_ii(home) w, with M from Galhano's eq. 4.14 at home (q2 = pi/2)."""
+    """Kp = M_ii(home) w^2 and kd = 2 M_ii(home) w, with M from Galhano's eq. 4.14 at home (q2 = pi/2)."""
     env = ArmEnv("planar_2r")
     j1, j2 = 0.01755 + 2.16 * 0.15**2, 0.01324 + 1.68 * 0.15**2
     inertia = np.array([j1 + j2 + 1.68 * 0.3**2, j2])  # cos(q2) = 0 at home

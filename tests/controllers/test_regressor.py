@@ -77,7 +77,7 @@ def test_regressor_depends_on_kinematics_only(chain):
 
 
 def test_parameters_are_the_standard_inertial_parameters(chain):
-    """theta of body c is (m, m c, I about the body origin) computed by hand from its MJCF numbers."""
+    """Theta of body c is (m, m c, I about the body origin) computed by hand from its MJCF numbers."""
     robot = RobotModel(chain, JOINTS)
     theta = dict(zip(robot.parameter_names(), robot.parameters()))
     m, c = 0.7, np.array([0.2, 0.0, 0.01])

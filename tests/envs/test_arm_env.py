@@ -85,7 +85,7 @@ def test_out_of_range_actions_are_clipped_and_counted():
 
 
 def test_observation_holds_measured_state_and_reference_without_sharing_memory():
-    """obs has q, qd, q_ref, qd_ref, qdd_ref of shape (n,), fresh arrays at every step."""
+    """Obs has q, qd, q_ref, qd_ref, qdd_ref of shape (n,), fresh arrays at every step."""
     env = ArmEnv("planar_2r", task="sinusoid")
     obs, _ = env.reset(seed=0)
     assert set(obs) == {"q", "qd", "q_ref", "qd_ref", "qdd_ref"}
@@ -131,7 +131,7 @@ def test_divergence_ends_the_episode_with_diverged_in_info():
 
 
 def test_reward_is_minus_weighted_tracking_error_and_effort():
-    """reward = -(w_tracking |e|^2 + w_effort |tau/tau_max|^2), both terms in info."""
+    """Reward = -(w_tracking |e|^2 + w_effort |tau/tau_max|^2), both terms in info."""
     env = ArmEnv("planar_2r", task="step", reward_tracking_weight=2.0, reward_effort_weight=0.5)
     env.reset(seed=0)
     tau = np.array([3.0, -1.0])

@@ -12,7 +12,7 @@ from armbench.record import read_log
 
 
 def test_controlled_coordinates_are_the_actuated_joints_and_info_has_the_platform():
-    """obs holds the three base angles; info the platform pose (x, y, phi) and the loop gap."""
+    """Obs holds the three base angles; info the platform pose (x, y, phi) and the loop gap."""
     env = ArmEnv("parallel_3rrr")
     obs, info = env.reset(seed=0)
     assert obs["q"].shape == (3,)
@@ -21,7 +21,7 @@ def test_controlled_coordinates_are_the_actuated_joints_and_info_has_the_platfor
     assert isinstance(env.robot_model(), ClosedChainRobotModel)
 
 
-@pytest.mark.parametrize("task", ["circle", "line"])
+@pytest.mark.parametrize("task", ["pose_step", "circle", "line"])
 def test_platform_paths_become_actuated_references_through_the_ik(task):
     """The forward kinematics of the joint reference (home working mode) lies on the task's platform path."""
     env = ArmEnv("parallel_3rrr", task=task)
@@ -46,7 +46,7 @@ def test_computed_torque_with_the_exact_reduced_model_tracks_a_platform_circle()
 
 
 @pytest.mark.parametrize("controller", controller_names())
-@pytest.mark.parametrize("task", ["step", "circle"])
+@pytest.mark.parametrize("task", ["step", "pose_step", "circle"])
 def test_every_controller_runs_on_the_closed_chain_with_the_loops_closed(controller, task):
     """Every law runs unchanged on the reduced model; the loop gap stays below 1e-4 m."""
     result = run_episode(RunConfig("parallel_3rrr", controller, task, duration=0.5))

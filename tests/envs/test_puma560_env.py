@@ -6,7 +6,7 @@ import pytest
 
 from armbench.benchmarks.episode import RunConfig, run_episode
 from armbench.controllers import controller_names, make_controller
-from armbench.envs import ArmEnv
+from armbench.envs import TASKS, ArmEnv
 from armbench.envs.kinematics import puma560
 from armbench.envs.robots import get_robot
 
@@ -34,7 +34,7 @@ def test_pd_gravity_with_friction_stops_inside_the_coulomb_dead_band():
 
 
 @pytest.mark.parametrize("controller", controller_names())
-@pytest.mark.parametrize("task", ["step", "quintic", "sinusoid", "circle", "line"])
+@pytest.mark.parametrize("task", list(TASKS))
 def test_every_controller_runs_every_task_on_the_puma(controller, task):
     """Half a second of each law on each task: no divergence, finite metrics."""
     result = run_episode(RunConfig("puma560", controller, task, duration=0.5))
@@ -55,7 +55,7 @@ def test_cartesian_paths_hold_the_home_orientation_in_front_of_the_robot(task):
 
 
 def test_cartesian_circle_reference_is_continuous_through_the_elbow_at_minus_pi():
-    """qn has q3 = -pi; the IK's wrapped angles are unwrapped so the reference never jumps by 2 pi."""
+    """Qn has q3 = -pi; the IK's wrapped angles are unwrapped so the reference never jumps by 2 pi."""
     env = ArmEnv("puma560", task="circle")
     steps = np.abs(np.diff(env.reference.q, axis=0)).max()
     assert steps < 1e-2

@@ -29,7 +29,8 @@ def test_planar_paths_hold_the_rail_and_the_tool_angle():
 
 def test_spatial_paths_are_smooth_and_reach_the_pose():
     """The 7-DOF circle's joint reference reproduces the flange path with the home orientation, and its
-    redundancy resolution is smooth enough to differentiate (bounded joint accelerations)."""
+    redundancy resolution is smooth enough to differentiate (bounded joint accelerations).
+    """
     env = ArmEnv("roboturb", task="circle")
     positions, rotations = roboturb.forward_kinematics(env.reference.q[::25])
     np.testing.assert_allclose(positions, env.task.path(env.times[::25]), atol=1e-8)

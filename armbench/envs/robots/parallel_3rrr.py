@@ -40,6 +40,7 @@ PARALLEL_3RRR = RobotSpec(
         "step": {"offset": [0.15, 0.15, 0.15]},
         "quintic": {"offset": [0.3, -0.3, 0.3], "move_time": 1.5, "hold_time": 1.0},
         "sinusoid": {"amplitude": [0.15, 0.12, 0.15], "frequency": [0.5, 0.61, 0.73], "duration": 5.0},
+        "pose_step": {"offset": [0.02, -0.02, 0.1]},
         # Platform paths (x, y, phi) around the home pose P = (0.25, 0.1443) m, phi = 0.
         "circle": {"radius": 0.03, "period": 2.0, "plane": (0, 1), "ramp_time": 0.5, "duration": 4.0},
         "line": {"displacement": [0.04, 0.03, 0.1], "period": 2.0, "ramp_time": 0.5, "duration": 4.0},

@@ -31,6 +31,7 @@ PLANAR_2R = RobotSpec(
         "step": {"offset": [0.4, -0.6]},
         "quintic": {"offset": [0.6, -0.8], "move_time": 1.5, "hold_time": 1.5},
         "sinusoid": {"amplitude": [0.4, 0.5], "frequency": [0.5, 0.5 * np.sqrt(2.0)], "duration": 6.0},
+        "pose_step": {"offset": [-0.05, 0.08]},
         "circle": {"radius": 0.1, "period": 2.0, "plane": (0, 1), "duration": 4.5},
         "line": {"displacement": [-0.15, 0.15], "period": 2.0, "duration": 4.5},
     },

@@ -49,6 +49,7 @@ PUMA560 = RobotSpec(
             "frequency": [0.25, 0.31, 0.37, 0.43, 0.53, 0.61],
             "duration": 8.0,
         },
+        "pose_step": {"offset": [0.0, 0.05, -0.05]},
         # In the vertical y-z plane in front of the robot (x points forward at home).
         "circle": {"radius": 0.1, "period": 3.0, "plane": (1, 2), "ramp_time": 1.0, "duration": 5.0},
         "line": {"displacement": [0.0, 0.3, 0.0], "period": 3.0, "ramp_time": 1.0, "duration": 5.0},

@@ -16,7 +16,8 @@ _SPATIAL_HOME_ROTATION = spatial.forward_kinematics(spatial.HOME)[1]
 
 def _planar_inverse_path(poses: np.ndarray, q_start: np.ndarray) -> np.ndarray:
     """Returns the closed-form PRRR inverse kinematics along a tool path (x, y, theta_P), with the rail held
-    where it starts (the redundancy resolved by fixing L_A) and the elbow mode of q_start."""
+    where it starts (the redundancy resolved by fixing L_A) and the elbow mode of q_start.
+    """
     q = planar.inverse_kinematics(poses, q_start[0], elbow=planar.elbow_of(q_start))
     return unwrap_path(q, q_start, _PLANAR_REVOLUTE)
 
@@ -28,7 +29,8 @@ def _spatial_position(q: np.ndarray) -> np.ndarray:
 
 def _spatial_inverse_path(positions: np.ndarray, q_start: np.ndarray) -> np.ndarray:
     """Returns the redundancy-resolved inverse kinematics along a flange path with the home orientation held:
-    damped least squares warm-started sample by sample, the null space pulled towards home (rail mid-stroke)."""
+    damped least squares warm-started sample by sample, the null space pulled towards home (rail mid-stroke).
+    """
     rotations = np.broadcast_to(_SPATIAL_HOME_ROTATION, (len(positions), 3, 3))
     path = spatial.joint_path(positions, rotations, q_start)
     return unwrap_path(path.q, q_start, _SPATIAL_REVOLUTE)
@@ -54,6 +56,7 @@ ROBOTURB_PLANAR = RobotSpec(
         "step": {"offset": [0.04, 0.2, -0.3, 0.3]},
         "quintic": {"offset": [0.1, 0.4, -0.5, 0.5], "move_time": 2.0, "hold_time": 1.0},
         "sinusoid": {"amplitude": [0.05, 0.3, 0.4, 0.5], "frequency": [0.3, 0.37, 0.43, 0.53], "duration": 6.0},
+        "pose_step": {"offset": [-0.05, 0.05, 0.0]},
         "circle": {"radius": 0.08, "period": 3.0, "plane": (0, 1), "ramp_time": 1.0, "duration": 5.0},
         "line": {"displacement": [-0.15, 0.1, 0.0], "period": 3.0, "ramp_time": 1.0, "duration": 5.0},
     },
@@ -86,6 +89,7 @@ ROBOTURB = RobotSpec(
             "frequency": [0.3, 0.35, 0.41, 0.47, 0.53, 0.59, 0.67],
             "duration": 6.0,
         },
+        "pose_step": {"offset": [0.0, 0.04, 0.04]},
         # In the base y-z plane, across the flange axis (base x at home): the tool sweeps a repair patch.
         "circle": {"radius": 0.05, "period": 3.0, "plane": (1, 2), "ramp_time": 1.0, "duration": 5.0},
         "line": {"displacement": [0.0, 0.0, 0.12], "period": 3.0, "ramp_time": 1.0, "duration": 5.0},
