@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from armbench.controllers import base, controller_names, get_controller_class, make_controller
-from armbench.envs import ArmEnv
+from armbench.envs import ROBOTS, ArmEnv
 
 
 @dataclass
@@ -69,12 +69,15 @@ def test_default_pd_gains_follow_the_documented_design_rule():
     np.testing.assert_allclose(controller.kd, 2 * inertia * w, rtol=1e-12)
 
 
-def test_default_gains_keep_the_default_step_within_the_torque_limits():
-    """Kp times the default step offset stays below the actuator limits (gains sized to the robot)."""
-    env = ArmEnv("planar_2r", task="step")
+@pytest.mark.parametrize("robot", list(ROBOTS))
+def test_default_gains_keep_the_default_step_within_the_torque_limits(robot):
+    """On every robot, PD's Kp times the default step offset plus the gravity at home stays below the
+    actuator limits: the designed gains are sized to the robot."""
+    env = ArmEnv(robot, task="step")
     controller = make_controller("pd", env)
     offset = np.abs(env.robot.task_defaults["step"]["offset"])
-    assert np.all(controller.kp * offset < env.torque_limit)
+    gravity = np.abs(env.robot_model().gravity(env.home_configuration))
+    assert np.all(controller.kp * offset + gravity < env.torque_limit), (controller.kp * offset + gravity, env.torque_limit)
 
 
 def test_gain_overrides_are_broadcast_and_keep_the_other_defaults():

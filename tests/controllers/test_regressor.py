@@ -87,3 +87,21 @@ def test_parameters_are_the_standard_inertial_parameters(chain):
     np.testing.assert_allclose([theta["c.Ixx"], theta["c.Ixz"], theta["c.Iyy"], theta["c.Izz"]],
                                [inertia[0, 0], inertia[0, 2], inertia[1, 1], inertia[2, 2]], atol=1e-12)  # fmt: skip
     assert theta["j1.armature"] == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize("robot", ["planar_2r", "puma560", "roboturb_planar", "roboturb"])
+def test_regressor_of_every_serial_robot_reproduces_its_inverse_dynamics(robot):
+    """On the shipped models too: Y theta = mj_rne + armature qdd at random states (1e-9 of the torque scale)."""
+    from armbench.envs import ArmEnv
+
+    env = ArmEnv(robot)
+    model = env.nominal_model
+    robot_model = RobotModel(model, env.joint_names)
+    theta = robot_model.parameters()
+    rng = np.random.default_rng(4)
+    for _ in range(10):
+        q = env.home_configuration + rng.normal(0, 0.3, model.nv)
+        qd, qdd = rng.normal(0, 1, (2, model.nv))
+        expected = mujoco_inverse_dynamics(model, q, qd, qdd)
+        np.testing.assert_allclose(robot_model.regressor(q, qd, qd, qdd) @ theta, expected,
+                                   atol=1e-9 * max(1.0, np.abs(expected).max()))  # fmt: skip

@@ -28,7 +28,7 @@ PLANAR_2R = RobotSpec(
         inverse_path=_inverse_path,
     ),
     task_defaults={
-        "step": {"offset": [0.4, -0.6]},
+        "step": {"offset": [0.3, -0.5]},
         "quintic": {"offset": [0.6, -0.8], "move_time": 1.5, "hold_time": 1.5},
         "sinusoid": {"amplitude": [0.4, 0.5], "frequency": [0.5, 0.5 * np.sqrt(2.0)], "duration": 6.0},
         "pose_step": {"offset": [-0.05, 0.08]},
@@ -36,7 +36,7 @@ PLANAR_2R = RobotSpec(
         "line": {"displacement": [-0.15, 0.15], "period": 2.0, "duration": 4.5},
     },
     # The joint inertias at home are 0.268 and 0.051 kg m^2; at 15 rad/s a PD gets kp = (60.4, 11.5) N m/rad,
-    # which keeps the default 0.4/0.6 rad step inside the 30/10 N m limits.
+    # which keeps the default 0.3/0.5 rad step (plus gravity) inside the 30/10 N m limits.
     bandwidth=15.0,
     control_period=0.001,
     camera="front",

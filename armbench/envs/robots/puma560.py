@@ -42,7 +42,7 @@ PUMA560 = RobotSpec(
         inverse_path=_inverse_path,
     ),
     task_defaults={
-        "step": {"offset": [0.15, -0.25, 0.3, 0.5, 0.5, 0.5]},
+        "step": {"offset": [0.15, -0.2, 0.3, 0.5, 0.5, 0.5]},
         "quintic": {"offset": [0.6, -0.4, 0.6, 1.0, 0.6, 1.0], "move_time": 2.0, "hold_time": 1.0},
         "sinusoid": {
             "amplitude": [0.3, 0.2, 0.3, 0.5, 0.4, 0.5],
@@ -55,7 +55,8 @@ PUMA560 = RobotSpec(
         "line": {"displacement": [0.0, 0.3, 0.0], "period": 3.0, "ramp_time": 1.0, "duration": 5.0},
     },
     # At qn the joint inertias are (3.66, 4.41, 0.94, 0.19, 0.17, 0.19) kg m^2; at 12 rad/s a PD gets
-    # kp = (527, 635, 135, 27, 25, 28) N m/rad, so the default step needs at most 79 % of each torque limit.
+    # kp = (527, 635, 135, 27, 25, 28) N m/rad, so the default step plus gravity at home needs at most 85 %
+    # of each torque limit.
     bandwidth=12.0,
     control_period=0.001,
     camera="overview",
