@@ -18,6 +18,7 @@ def run_cli(capsys, *args):
 
 
 def test_list_shows_robots_controllers_tasks_scenarios_and_suites(capsys):
+    """List shows robots controllers tasks scenarios and suites."""
     code, out, _ = run_cli(capsys, "list")
     assert code == 0
     for word in ("planar_2r", "armbench/Planar2R-v0", "pd_gravity", "quintic", "circle", "payload", "default"):
@@ -25,6 +26,7 @@ def test_list_shows_robots_controllers_tasks_scenarios_and_suites(capsys):
 
 
 def test_run_json_prints_the_metrics(capsys):
+    """Run json prints the metrics."""
     code, out, _ = run_cli(capsys, "run", "planar_2r", "-c", "pd_gravity", "-t", "step", "--duration", "0.5",
                            "--gain", "kp=80,15", "--json")  # fmt: skip
     assert code == 0
@@ -48,6 +50,7 @@ def test_run_json_prints_the_metrics(capsys):
     ],
 )
 def test_bad_input_is_one_clear_line_and_exit_code_2(capsys, tmp_path, monkeypatch, args, message):
+    """Bad input is one clear line and exit code 2."""
     monkeypatch.chdir(tmp_path)
     code, _, err = run_cli(capsys, *args)
     assert code == 2
@@ -56,6 +59,7 @@ def test_bad_input_is_one_clear_line_and_exit_code_2(capsys, tmp_path, monkeypat
 
 
 def test_run_log_replay_plot_video_and_verify(capsys, tmp_path):
+    """Run log replay plot video and verify."""
     log, plot, video = tmp_path / "run.mcap", tmp_path / "run.png", tmp_path / "run.gif"
     assert run_cli(capsys, "run", "planar_2r", "-c", "pd_gravity", "-t", "circle", "--duration", "0.4",
                    "-o", str(log))[0] == 0  # fmt: skip
@@ -67,6 +71,7 @@ def test_run_log_replay_plot_video_and_verify(capsys, tmp_path):
 
 
 def test_bench_runs_a_suite_writes_the_report_and_skips_finished_episodes(capsys, tmp_path):
+    """Bench runs a suite writes the report and skips finished episodes."""
     suite = tmp_path / "tiny.toml"
     suite.write_text('name = "tiny"\nrobots = ["planar_2r"]\ntasks = ["step", "circle"]\nduration = 0.3\n'
                      'controllers = [{name = "pd"}, {name = "pd_gravity", label = "PD+g"}]\n')  # fmt: skip

@@ -13,6 +13,7 @@ ROBOTS = ["roboturb_planar", "roboturb"]
 
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_joint_units_are_metres_for_the_rail_and_radians_for_the_rest(robot):
+    """Joint units are metres for the rail and radians for the rest."""
     env = ArmEnv(robot)
     assert env.joint_units[0] == "m" and set(env.joint_units[1:]) == {"rad"}
 

@@ -37,6 +37,7 @@ TOL = dict(rtol=0, atol=1e-12)
 
 
 def test_box_becomes_a_cube_of_full_edge_lengths_in_xyzw_order(model):
+    """Box becomes a cube of full edge lengths in xyzw order."""
     (cube,) = _entity(foxglove.scene_update(model, 0), "base_link")["cubes"]
     # MJCF: size="0.1 0.2 0.3" (half-sizes) pos="0.01 0.02 0.03" quat="0.8 0 0.6 0" (w x y z)
     np.testing.assert_allclose(_xyz(cube["size"]), [0.2, 0.4, 0.6], **TOL)
@@ -46,6 +47,7 @@ def test_box_becomes_a_cube_of_full_edge_lengths_in_xyzw_order(model):
 
 
 def test_sphere_size_is_its_diameter_and_its_material_gives_the_colour(model):
+    """Sphere size is its diameter and its material gives the colour."""
     upper = _entity(foxglove.scene_update(model, 0), "upper_link")
     sphere = [s for s in upper["spheres"] if _xyz(s["pose"]["position"]) == [0, 0, 0]]
     (sphere,) = sphere  # MJCF: size="0.07" material="red" at the body origin
@@ -54,6 +56,7 @@ def test_sphere_size_is_its_diameter_and_its_material_gives_the_colour(model):
 
 
 def test_capsule_becomes_a_cylinder_and_two_end_spheres_along_its_axis(model):
+    """Capsule becomes a cylinder and two end spheres along its axis."""
     upper = _entity(foxglove.scene_update(model, 0), "upper_link")
     # MJCF: size="0.05 0.2" (radius, half-length) pos="0 0 0.2" quat="0.6 0.8 0 0"
     (cyl,) = upper["cylinders"]
@@ -73,6 +76,7 @@ def test_capsule_becomes_a_cylinder_and_two_end_spheres_along_its_axis(model):
 
 
 def test_cylinder_size_is_diameter_and_full_height(model):
+    """Cylinder size is diameter and full height."""
     fore = _entity(foxglove.scene_update(model, 0), "fore_link")
     (cyl,) = fore["cylinders"]  # MJCF: size="0.04 0.15" pos="0 0.1 0" quat="0.5 0.5 0.5 0.5"
     np.testing.assert_allclose(_xyz(cyl["size"]), [0.08, 0.08, 0.3], **TOL)
@@ -81,6 +85,7 @@ def test_cylinder_size_is_diameter_and_full_height(model):
 
 
 def test_collision_geoms_are_not_drawn_and_the_floor_is_a_thin_cube(model):
+    """Collision geoms are not drawn and the floor is a thin cube."""
     scene = foxglove.scene_update(model, 0)
     assert _entity(scene, "fore_link")["cubes"] == []  # fore_collision is group 3
     (floor,) = _entity(scene, "world")["cubes"]  # MJCF: plane size="1 2 0.1"
@@ -89,6 +94,7 @@ def test_collision_geoms_are_not_drawn_and_the_floor_is_a_thin_cube(model):
 
 
 def test_every_entity_follows_its_body_frame_forever(model):
+    """Every entity follows its body frame forever."""
     scene = foxglove.scene_update(model, 1_500_000_000)
     assert [e["frame_id"] for e in scene["entities"]] == [
         "world", "base_link", "upper_link", "fore_link"]
@@ -99,6 +105,7 @@ def test_every_entity_follows_its_body_frame_forever(model):
 
 
 def test_tf_rotation_is_the_body_orientation_in_xyzw_order(model):
+    """Tf rotation is the body orientation in xyzw order."""
     data = mujoco.MjData(model)
     data.qpos[:] = [0.3, -0.7, 1.1]
     mujoco.mj_forward(model, data)
@@ -113,6 +120,7 @@ def test_tf_rotation_is_the_body_orientation_in_xyzw_order(model):
 
 
 def test_fast_tf_encoder_matches_the_plain_implementation(model):
+    """Fast tf encoder matches the plain implementation."""
     data = mujoco.MjData(model)
     data.qpos[:] = [0.3, -0.7, 1.1]
     mujoco.mj_forward(model, data)
@@ -123,6 +131,7 @@ def test_fast_tf_encoder_matches_the_plain_implementation(model):
 
 
 def test_fast_tf_encoder_reports_non_finite_poses(model):
+    """Fast tf encoder reports non finite poses."""
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     data.xpos[2, 1] = np.nan
@@ -130,6 +139,7 @@ def test_fast_tf_encoder_reports_non_finite_poses(model):
 
 
 def test_scene_and_tf_validate_against_their_foxglove_schemas(model):
+    """Scene and tf validate against their foxglove schemas."""
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     scene = json.loads(json.dumps(foxglove.scene_update(model, 2_000_000)))
@@ -142,12 +152,14 @@ def test_scene_and_tf_validate_against_their_foxglove_schemas(model):
 
 
 def test_unnamed_bodies_get_a_frame_id_from_their_index():
+    """Unnamed bodies get a frame id from their index."""
     model = mujoco.MjModel.from_xml_string(
         "<mujoco><worldbody><body><freejoint/><geom size='0.1'/></body></worldbody></mujoco>")
     assert foxglove.body_frame_ids(model) == ["world", "body1"]
 
 
 def test_ellipsoid_mesh_and_infinite_plane_are_approximated_as_documented():
+    """Ellipsoid mesh and infinite plane are approximated as documented."""
     model = mujoco.MjModel.from_xml_string("""
       <mujoco>
         <asset><mesh name="wedge" vertex="0 0 0  0.2 0 0  0 0.4 0  0 0 0.6"/></asset>

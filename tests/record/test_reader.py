@@ -37,6 +37,7 @@ def full_log(tmp_path, model):
 
 @pytest.mark.parametrize("fraction", [0.35, 0.6, 0.95])
 def test_a_file_cut_mid_chunk_gives_its_prefix_and_a_warning(tmp_path, full_log, fraction):
+    """A file cut mid chunk gives its prefix and a warning."""
     path, full = full_log
     raw = path.read_bytes()
     chunks = [(pos, length) for pos, opcode, length in _records(raw) if opcode == 0x06]
@@ -57,6 +58,7 @@ def test_a_file_cut_mid_chunk_gives_its_prefix_and_a_warning(tmp_path, full_log,
 
 @pytest.mark.parametrize("cut_from_end", [1, 30, 200])
 def test_a_file_cut_in_its_summary_keeps_every_message(tmp_path, full_log, cut_from_end):
+    """A file cut in its summary keeps every message."""
     path, full = full_log
     cut = tmp_path / "cut.mcap"
     cut.write_bytes(path.read_bytes()[:-cut_from_end])
@@ -69,6 +71,7 @@ def test_a_file_cut_in_its_summary_keeps_every_message(tmp_path, full_log, cut_f
 
 
 def test_a_file_cut_before_its_run_metadata_raises_log_read_error(tmp_path, full_log):
+    """A file cut before its run metadata raises log read error."""
     path, _ = full_log
     cut = tmp_path / "cut.mcap"
     cut.write_bytes(path.read_bytes()[:60])
@@ -83,6 +86,7 @@ def test_a_file_cut_before_its_run_metadata_raises_log_read_error(tmp_path, full
     (b"\x89MCAP0\r\n" + bytes(range(256)) * 8, "not a valid MCAP file|not a readable"),
 ])
 def test_garbage_bytes_raise_log_read_error_naming_the_file(tmp_path, content, message):
+    """Garbage bytes raise log read error naming the file."""
     path = tmp_path / "garbage.mcap"
     path.write_bytes(content)
     with pytest.raises(LogReadError, match=message) as info:
@@ -91,6 +95,7 @@ def test_garbage_bytes_raise_log_read_error_naming_the_file(tmp_path, content, m
 
 
 def test_a_corrupt_chunk_raises_log_read_error_not_a_truncation(tmp_path, full_log):
+    """A corrupt chunk raises log read error not a truncation."""
     path, _ = full_log
     raw = bytearray(path.read_bytes())
     pos, _, length = [r for r in _records(bytes(raw)) if r[1] == 0x06][3]

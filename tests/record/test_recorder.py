@@ -25,6 +25,7 @@ def _assert_bit_identical(actual: np.ndarray, expected: np.ndarray, name: str) -
 
 
 def test_round_trip_reads_back_every_array_bit_identically(tmp_path, model):
+    """Round trip reads back every array bit identically."""
     written = record(tmp_path / "run.mcap", model, 300).arrays()
     log = read_log(tmp_path / "run.mcap")
     assert not log.truncated
@@ -37,6 +38,7 @@ def test_round_trip_reads_back_every_array_bit_identically(tmp_path, model):
 
 
 def test_nan_and_infinity_are_logged_as_valid_json_and_read_back(tmp_path, model):
+    """Nan and infinity are logged as valid json and read back."""
     written = record(tmp_path / "run.mcap", model, 50, nan_from=20).arrays()
     for message in scan_mcap(tmp_path / "run.mcap").messages:
         text = message.data.decode()
@@ -51,6 +53,7 @@ def test_nan_and_infinity_are_logged_as_valid_json_and_read_back(tmp_path, model
 
 
 def test_every_message_validates_against_its_channel_schema(tmp_path, model):
+    """Every message validates against its channel schema."""
     record(tmp_path / "run.mcap", model, 100, nan_from=90)
     contents = scan_mcap(tmp_path / "run.mcap")
     schema_of = {cid: json.loads(contents.schemas[c.schema_id].data)
@@ -67,6 +70,7 @@ def test_every_message_validates_against_its_channel_schema(tmp_path, model):
 
 
 def test_every_armbench_schema_field_has_a_description(tmp_path, model):
+    """Every armbench schema field has a description."""
     record(tmp_path / "run.mcap", model, 5)
     contents = scan_mcap(tmp_path / "run.mcap")
     for schema in contents.schemas.values():
@@ -78,6 +82,7 @@ def test_every_armbench_schema_field_has_a_description(tmp_path, model):
 
 
 def test_attachments_and_metadata_make_the_log_self_contained(tmp_path, model):
+    """Attachments and metadata make the log self contained."""
     path = tmp_path / "run.mcap"
     with Recorder(path, model, model_xml=MODEL_XML, config=CONFIG, metadata=METADATA) as rec:
         run(rec, model, 10)
@@ -97,6 +102,7 @@ def test_attachments_and_metadata_make_the_log_self_contained(tmp_path, model):
 
 
 def test_log_opens_with_the_mcap_library_reader_in_sim_time(tmp_path, model):
+    """Log opens with the mcap library reader in sim time."""
     record(tmp_path / "run.mcap", model, 100)
     with open(tmp_path / "run.mcap", "rb") as f:
         reader = make_reader(f)
@@ -111,6 +117,7 @@ def test_log_opens_with_the_mcap_library_reader_in_sim_time(tmp_path, model):
 
 
 def test_tf_is_written_at_its_period_and_on_the_first_and_last_step(tmp_path, model):
+    """Tf is written at its period and on the first and last step."""
     record(tmp_path / "run.mcap", model, 100, tf_period=0.01)
     tf = read_log(tmp_path / "run.mcap").topics["/tf"]
     # Steps end at 1, 2, ..., 100 ms: /tf at 1, 11, ..., 91 ms and at the last step, 100 ms.
@@ -137,6 +144,7 @@ def test_tf_poses_are_the_body_poses_of_the_logged_qpos(tmp_path, model):
 @pytest.mark.parametrize("interrupt", [RuntimeError("controller blew up"), KeyboardInterrupt()])
 def test_exception_in_the_with_block_leaves_a_complete_log_marked_interrupted(
         tmp_path, model, interrupt):
+    """Exception in the with block leaves a complete log marked interrupted."""
     path = tmp_path / "run.mcap"
     with pytest.raises(type(interrupt)):
         with Recorder(path, model, model_xml=MODEL_XML, config=CONFIG, metadata=METADATA) as rec:
@@ -152,6 +160,7 @@ def test_exception_in_the_with_block_leaves_a_complete_log_marked_interrupted(
 
 
 def test_close_is_idempotent_and_logging_after_it_raises(tmp_path, model):
+    """Close is idempotent and logging after it raises."""
     rec = Recorder(tmp_path / "run.mcap", model, model_xml=MODEL_XML, config={}, metadata={})
     run(rec, model, 3)
     rec.close()
@@ -162,12 +171,14 @@ def test_close_is_idempotent_and_logging_after_it_raises(tmp_path, model):
 
 
 def test_unknown_status_is_rejected_with_the_valid_choices(tmp_path, model):
+    """Unknown status is rejected with the valid choices."""
     with Recorder(tmp_path / "run.mcap", model, model_xml="", config={}, metadata={}) as rec:
         with pytest.raises(ValueError, match="completed.*interrupted.*'diverged'"):
             rec.close(status="diverged")
 
 
 def test_signal_keys_and_vector_lengths_are_fixed_by_the_first_step(tmp_path, model):
+    """Signal keys and vector lengths are fixed by the first step."""
     data = mujoco.MjData(model)
     z = np.zeros(3)
     with Recorder(tmp_path / "run.mcap", model, model_xml="", config={}, metadata={}) as rec:
@@ -181,6 +192,7 @@ def test_signal_keys_and_vector_lengths_are_fixed_by_the_first_step(tmp_path, mo
 
 
 def test_invalid_settings_are_rejected_before_the_file_is_created(tmp_path, model):
+    """Invalid settings are rejected before the file is created."""
     path = tmp_path / "run.mcap"
     with pytest.raises(ValueError, match="tf_period"):
         Recorder(path, model, model_xml="", config={}, metadata={}, tf_period=-1.0)
@@ -190,6 +202,7 @@ def test_invalid_settings_are_rejected_before_the_file_is_created(tmp_path, mode
 
 
 def test_non_finite_body_poses_are_not_drawn(tmp_path, model):
+    """Non finite body poses are not drawn."""
     data = mujoco.MjData(model)
     z = np.zeros(3)
     with Recorder(tmp_path / "run.mcap", model, model_xml="", config={}, metadata={},
