@@ -5,31 +5,12 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from thesis_tables import TABLE_7_3, TABLE_7_5, TABLE_7_6
 
 from armbench.envs.kinematics import parallel_3rrr as kin
 from armbench.envs.statics import holding_wrench
 
 FOLDER = Path(__file__).resolve().parents[2] / "armbench" / "assets" / "parallel_3rrr"
-
-# Weihmann (2011) at P = (0.25, 0.1443376), phi = 0: joint angles in rad, L_D in m, torques in N m.
-TABLE_7_3 = {
-    "theta_a": [1.646562703315009, 1.495029948068421, -2.693760265245804],
-    "theta_b": [-2.245927855454739, 2.245927862776900, 2.245927868024713],
-    "tau_a": [-0.488057119670404, -3.711942994239819, 4.200000000000000],
-}
-TABLE_7_5 = {
-    "theta_a": [1.646562719017105, -2.542227492048613, -0.447832435006756],
-    "theta_b": [-2.245927853883688, -2.245927865526405, -2.245927852820287],
-    "tau_a": [-4.200000000000000, 0.000010209010667, 4.199989914909156],
-    "tau_b": [4.199994917163965, -4.199999696686091, 4.199983646598804],
-    "theta_f": -0.299561902387001,
-}
-TABLE_7_6 = {
-    "theta_a": [1.851349051593977, -2.541118135578392, -0.491959701017541],
-    "theta_b": [-2.143257871317729, -2.245259470392631, -2.273149713995171],
-    "extension": [-0.049976006352565, -0.000277496680509, 0.011016339683636],
-    "tau_a": [-4.199993128207743, -0.000218715086566, 4.199755257923403],
-}
 
 # A planar 3R arm (the thesis's RRR of §4.2.2 in miniature): 0.3 m, 0.2 m, then the tool 0.1 m on.
 THREE_LINK_ARM = """
