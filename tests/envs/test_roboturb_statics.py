@@ -11,7 +11,7 @@ import pytest
 import armbench
 from armbench.envs.kinematics import roboturb as spatial
 from armbench.envs.kinematics import roboturb_planar as planar
-from armbench.envs.statics_tool import tool_wrench
+from armbench.envs.statics import tool_wrench
 
 ASSETS = Path(armbench.__file__).resolve().parent / "assets"
 PLANAR = ASSETS / "roboturb_planar" / "roboturb_planar.xml"
@@ -54,7 +54,7 @@ TABLE_7_18 = (
 def _planar_wrench(table):
     posture, torques = table
     return tool_wrench(
-        PLANAR, posture, [0.0, *torques], held_joints=("rail_joint",), frame="base_link"
+        PLANAR, posture, joint_forces=[0.0, *torques], held_joints=("rail_joint",), frame="base_link"
     )
 
 
@@ -62,7 +62,7 @@ def test_table_7_12_torques_push_61_89_newtons_along_x_with_53_61_newtons_on_the
     """Asserts sec. 7.2.2: F = (61.89, 0) N, M_z = 0 at P = (0.7, 0.1), F_A = 53.61 N."""
     wrench = _planar_wrench(TABLE_7_12)
     # 0.015 N: the thesis prints 61.89 N while its best fitness 1.6155e-5 = 0.001 / 61.90 N; the
-    # torques carry the DE's residue (7e-6 N m). The measurement itself is exact to ~1e-6 N (test
+    # torques carry the DE's residue (7e-6 N m). The measurement itself is exact to ~1e-7 N (test
     # below).
     np.testing.assert_allclose(wrench.force[0], 61.89, rtol=0, atol=0.015, err_msg="F_x")
     np.testing.assert_allclose(wrench.force[1], 0.0, atol=1e-3, err_msg="F_y must vanish (7.63)")
@@ -99,13 +99,13 @@ def test_measured_wrench_equals_the_transposed_jacobian_statics(table):
     jacobian = planar.jacobian(np.array(posture))
     wrench = np.linalg.solve(jacobian[:, 1:].T, torques)  # (F_x, F_y, M_z) from tau_B, tau_C, tau_D
     measured = _planar_wrench(table)
-    # 1e-5: the near-rigid weld lets the posture drift by ~1e-7, which moves the lever arms by as
-    # much.
-    np.testing.assert_allclose([*measured.force[:2], measured.moment[2]], wrench, rtol=0, atol=1e-5)
+    # 1e-7: the near-rigid weld lets the posture drift by ~1e-9, which moves the lever arms by as
+    # much (2e-8 N on these ~60 N).
+    np.testing.assert_allclose([*measured.force[:2], measured.moment[2]], wrench, rtol=0, atol=1e-7)
     np.testing.assert_allclose(
-        measured.held_forces["rail_joint"], jacobian[:, 0] @ wrench, rtol=0, atol=1e-5
+        measured.held_forces["rail_joint"], jacobian[:, 0] @ wrench, rtol=0, atol=1e-7
     )
-    assert measured.residual < 1e-8 and measured.drift < 1e-6
+    assert measured.residual < 1e-8 and measured.drift < 1e-8
 
 
 def test_reconstructed_spatial_robot_reproduces_table_7_18():
@@ -125,7 +125,7 @@ def test_reconstructed_spatial_robot_reproduces_table_7_18():
         rotation[:, 0], [1, 0, 0], atol=1e-6, err_msg="the flange must point along the force"
     )
     wrench = tool_wrench(
-        SPATIAL, posture, [0.0, *torques], held_joints=("rail_joint",), frame="base_link"
+        SPATIAL, posture, joint_forces=[0.0, *torques], held_joints=("rail_joint",), frame="base_link"
     )
     # 0.01 N: the printed 17.98 N; the best fitness 5.5602e-6 = 0.0001 / 17.985 N.
     np.testing.assert_allclose(wrench.force[0], 17.98, rtol=0, atol=0.01, err_msg="F_x")
@@ -159,7 +159,7 @@ SLIDER_XML = """
 
 def test_tool_wrench_is_the_force_on_the_environment():
     """Asserts the sign convention: a slider driven with +1 N pushes with +1 N."""
-    wrench = tool_wrench(mujoco.MjSpec.from_string(SLIDER_XML), [0.0], [1.0], site="tip")
+    wrench = tool_wrench(mujoco.MjSpec.from_string(SLIDER_XML), [0.0], joint_forces=[1.0], site="tip")
     np.testing.assert_allclose(
         wrench.force, [1.0, 0.0, 0.0], atol=1e-9, err_msg="force on the environment"
     )
@@ -170,5 +170,5 @@ def test_tool_wrench_refuses_a_free_self_motion_and_leaves_the_spec_alone():
     """Asserts ValueError when the redundant rail is free; the caller's spec is untouched."""
     spec = mujoco.MjSpec.from_file(str(PLANAR))
     with pytest.raises(ValueError, match="held_joints"):
-        tool_wrench(spec, TABLE_7_12[0], [0.0, *TABLE_7_12[1]])
+        tool_wrench(spec, TABLE_7_12[0], joint_forces=[0.0, *TABLE_7_12[1]])
     assert len(spec.equalities) == 0 and len(spec.sites) == 1
