@@ -32,7 +32,7 @@ class RobotModel:
         self.model = copy.deepcopy(model)
         self.joints = tuple(joints)
         ids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name) for name in self.joints]
-        missing = [name for name, joint_id in zip(self.joints, ids) if joint_id < 0]
+        missing = [name for name, joint_id in zip(self.joints, ids, strict=True) if joint_id < 0]
         if missing:
             raise ValueError(f"the model has no joint(s) {missing}")
         if len(ids) != self.model.nv or self.model.nq != self.model.nv:

@@ -299,7 +299,8 @@ class CartesianLine(CartesianPath):
 @dataclass
 class CartesianSetPoint(CartesianPath):
     """A task-space step: the reference jumps at t = 0 to the joints that put the tool (or the platform) at
-    the home pose + offset, and stays there."""
+    the home pose + offset, and stays there.
+    """
 
     name: ClassVar[str] = "pose_step"
     description: ClassVar[str] = "task-space set point: home pose + offset from t = 0 (inverse kinematics)"

@@ -38,6 +38,6 @@ def run_closed_loop(robot, controller, task, *, gains=None, model=None, steps=No
                      {key: np.array(value, copy=True) for key, value in law.signals().items()}))  # fmt: skip
         obs, _, terminated, _, _ = env.step(tau)
         assert not terminated, "the closed loop diverged"
-    columns = list(zip(*rows))
+    columns = list(zip(*rows, strict=True))
     arrays = [np.array(column) for column in columns[:7]]
     return Trace(env, law, *arrays, list(columns[7]), env.true_state()[1].copy())

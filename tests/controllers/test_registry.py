@@ -72,7 +72,8 @@ def test_default_pd_gains_follow_the_documented_design_rule():
 @pytest.mark.parametrize("robot", list(ROBOTS))
 def test_default_gains_keep_the_default_step_within_the_torque_limits(robot):
     """On every robot, PD's Kp times the default step offset plus the gravity at home stays below the
-    actuator limits: the designed gains are sized to the robot."""
+    actuator limits: the designed gains are sized to the robot.
+    """
     env = ArmEnv(robot, task="step")
     controller = make_controller("pd", env)
     offset = np.abs(env.robot.task_defaults["step"]["offset"])

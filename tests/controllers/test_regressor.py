@@ -79,7 +79,7 @@ def test_regressor_depends_on_kinematics_only(chain):
 def test_parameters_are_the_standard_inertial_parameters(chain):
     """Theta of body c is (m, m c, I about the body origin) computed by hand from its MJCF numbers."""
     robot = RobotModel(chain, JOINTS)
-    theta = dict(zip(robot.parameter_names(), robot.parameters()))
+    theta = dict(zip(robot.parameter_names(), robot.parameters(), strict=True))
     m, c = 0.7, np.array([0.2, 0.0, 0.01])
     inertia = np.diag([0.01, 0.02, 0.015]) + m * (c @ c * np.eye(3) - np.outer(c, c))
     assert theta["c.m"] == pytest.approx(m)

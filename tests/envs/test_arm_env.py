@@ -163,7 +163,7 @@ def test_docstring_argument_table_matches_the_signature():
         if len(cells) == 4 and cells[0].startswith("`"):
             names = re.findall(r"`(\w+)`", cells[0])
             defaults = re.findall(r"`([^`]*)`", cells[2]) or [""] * len(names)
-            documented.update(zip(names, defaults))
+            documented.update(zip(names, defaults, strict=True))
     assert set(documented) == set(signature.parameters) - {"self"}
     for name, default in documented.items():
         actual = signature.parameters[name].default
