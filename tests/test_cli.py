@@ -1,5 +1,6 @@
 """The armbench command line: listings, runs, errors, replay and a small suite."""
 
+import csv
 import json
 import subprocess
 import sys
@@ -94,3 +95,16 @@ def test_console_script_answers():
         pytest.skip("armbench is not installed in this interpreter's environment")
     result = subprocess.run([str(script), "list"], capture_output=True, text=True)
     assert result.returncode == 0 and "planar_2r" in result.stdout
+
+
+def test_bench_appends_in_line_with_a_results_file_from_an_older_version(capsys, tmp_path):
+    """A CSV written with fewer columns is rewritten under the current header before rows are appended."""
+    suite = tmp_path / "tiny.toml"
+    suite.write_text('name = "tiny"\nrobots = ["planar_2r"]\ntasks = ["step"]\nduration = 0.2\ncontrollers = [{name = "pd"}]\n')
+    output = tmp_path / "results"
+    output.mkdir()
+    (output / "tiny.csv").write_text("robot,controller,rms_error,config_id\nplanar_2r,pid,0.5,old\n")
+    assert run_cli(capsys, "bench", "--suite", str(suite), "--output", str(output), "--no-progress")[0] == 0
+    rows = list(csv.DictReader((output / "tiny.csv").open()))
+    assert [row["controller"] for row in rows] == ["pid", "pd"]
+    assert rows[1]["task"] == "step" and float(rows[1]["rms_error"]) > 0

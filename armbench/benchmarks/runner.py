@@ -75,7 +75,7 @@ def run_suite(
     todo = [episode for episode in suite.episodes() if episode.config.config_id not in done]
     if log_dir is not None:
         log_dir.mkdir(parents=True, exist_ok=True)
-    _rewrite_without_failed(path)
+    _rewrite_for_appending(path)
     with path.open("a", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=COLUMNS)
         if handle.tell() == 0:
@@ -89,15 +89,20 @@ def run_suite(
     return path
 
 
-def _rewrite_without_failed(path: Path) -> None:
-    """Drops rows of episodes that raised, so a re-run tries them again."""
+def _rewrite_for_appending(path: Path) -> None:
+    """Drops rows of episodes that raised (a re-run tries them again), and rewrites a CSV written with
+    other columns (an older armbench) under the current header, so appended rows line up."""
+    if not path.exists():
+        return
+    with path.open(newline="") as handle:
+        header = next(csv.reader(handle), [])
     rows = read_rows(path)
-    if not any(row.get("error") for row in rows):
+    if header == COLUMNS and not any(row.get("error") for row in rows):
         return
     with path.open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
+        writer = csv.DictWriter(handle, fieldnames=COLUMNS, extrasaction="ignore")
         writer.writeheader()
-        writer.writerows(row for row in rows if not row.get("error"))
+        writer.writerows({key: row.get(key, "") for key in COLUMNS} for row in rows if not row.get("error"))
 
 
 def _results(todo: list[Episode], jobs: int, log_dir: Path | None) -> Iterator[dict[str, Any]]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -128,11 +129,16 @@ class ArmEnv(MujocoEnv):
         """Builds the plant, the task reference and the spaces; see the class docstring."""
         self.robot = get_robot(robot) if isinstance(robot, str) else robot
         self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
-        plant_spec = build_plant_spec(self.robot, self.scenario, timestep)
-        self._plant_model = plant_model if plant_model is not None else plant_spec.compile()
-        self.plant_xml = plant_spec.to_xml()
+        self._plant_spec = build_plant_spec(self.robot, self.scenario, timestep)
         self.nominal_model = build_plant_spec(self.robot, get_scenario("nominal"), timestep).compile()
-        self.control_period = float(control_period or self.scenario.control_period or self.robot.control_period)
+        if plant_model is not None:
+            self._plant_model = plant_model
+        elif self.scenario.changes_plant:
+            self._plant_model = self._plant_spec.compile()
+        else:  # the plant is the nominal robot: compiling it twice would only cost time
+            self._plant_model = copy.deepcopy(self.nominal_model)
+        periods = (control_period, self.scenario.control_period, self.robot.control_period)
+        self.control_period = float(next(period for period in periods if period is not None))
         frame_skip = frame_skip_for(self.control_period, self._plant_model.opt.timestep)
         self.metadata = {**ArmEnv.metadata, "render_fps": int(round(1.0 / self.control_period))}
         super().__init__(
@@ -317,6 +323,11 @@ class ArmEnv(MujocoEnv):
         return info
 
     # -- conveniences for controllers, runners and recorders ----------------------------------------
+
+    @property
+    def plant_xml(self) -> str:
+        """Returns the plant's MJCF as MuJoCo writes it (for logs; numbers are rounded to 6 digits there)."""
+        return self._plant_spec.to_xml()
 
     def clip_action(self, tau: np.ndarray) -> np.ndarray:
         """Returns the torque the actuators apply for a command: clipped to their limits."""

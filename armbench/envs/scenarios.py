@@ -42,6 +42,11 @@ class Scenario:
     model_error: float = 0.0
     control_period: float | None = None
 
+    @property
+    def changes_plant(self) -> bool:
+        """Returns True when the scenario edits the plant's MJCF (payload, friction)."""
+        return self.payload_scale != 0.0 or self.friction_scale != 1.0
+
     def measure(
         self, q: np.ndarray, qd: np.ndarray, rng: np.random.Generator, unit_scale: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
