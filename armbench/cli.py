@@ -51,9 +51,10 @@ def _command_list(args: argparse.Namespace) -> int:
         print(f"  {spec.name:<16} {spec.env_id:<28} {spec.description}")
         print(f"  {'':<16} joints: {', '.join(spec.joints)}; tasks: {', '.join(supported_tasks(spec.name))}")
     print("controllers:")
+    width = max(map(len, controller_names()))
     for name in controller_names():
         cls = get_controller_class(name)
-        print(f"  {name:<16} {cls.description} (gains: {', '.join(gain_names(cls)) or 'none'})")
+        print(f"  {name:<{width}} {cls.description} (gains: {', '.join(gain_names(cls)) or 'none'})")
     print("tasks:")
     for name, cls in TASKS.items():
         print(f"  {name:<16} {cls.description} (parameters: {', '.join(task_parameters(cls))})")

@@ -61,7 +61,7 @@ def test_bad_input_is_one_clear_line_and_exit_code_2(capsys, tmp_path, monkeypat
 
 def test_run_log_replay_plot_video_and_verify(capsys, tmp_path):
     """Run log replay plot video and verify."""
-    log, plot, video = tmp_path / "run.mcap", tmp_path / "run.png", tmp_path / "run.gif"
+    log, plot, video, movie = tmp_path / "run.mcap", tmp_path / "run.png", tmp_path / "run.gif", tmp_path / "run.mp4"
     assert run_cli(capsys, "run", "planar_2r", "-c", "pd_gravity", "-t", "circle", "--duration", "0.4",
                    "-o", str(log))[0] == 0  # fmt: skip
     code, out, _ = run_cli(capsys, "replay", str(log), "--plot", str(plot), "--video", str(video), "--verify")
@@ -69,6 +69,8 @@ def test_run_log_replay_plot_video_and_verify(capsys, tmp_path):
     for text in ("robot      planar_2r", "controller pd_gravity", "task       circle", "rms_error", "verify: identical"):
         assert text in out
     assert plot.stat().st_size > 10_000 and video.stat().st_size > 10_000
+    assert run_cli(capsys, "replay", str(log), "--video", str(movie))[0] == 0
+    assert movie.stat().st_size > 1_000
 
 
 def test_bench_runs_a_suite_writes_the_report_and_skips_finished_episodes(capsys, tmp_path):
