@@ -33,7 +33,8 @@ def test_run_json_prints_the_metrics(capsys):
     result = json.loads(out)
     assert result["config"]["gains"] == {"kp": [80.0, 15.0]}
     assert result["steps"] == 500 and not result["diverged"]
-    assert {"rms_error", "max_error", "final_error", "rms_torque", "peak_torque", "act_time_mean"} <= set(result["metrics"])
+    expected_metrics = {"rms_error", "max_error", "final_error", "rms_torque", "peak_torque", "act_time_mean"}
+    assert expected_metrics <= set(result["metrics"])
 
 
 @pytest.mark.parametrize(
@@ -65,7 +66,8 @@ def test_run_log_replay_plot_video_and_verify(capsys, tmp_path):
                    "-o", str(log))[0] == 0  # fmt: skip
     code, out, _ = run_cli(capsys, "replay", str(log), "--plot", str(plot), "--video", str(video), "--verify")
     assert code == 0
-    for text in ("robot      planar_2r", "controller pd_gravity", "task       circle", "rms_error", "verify: identical"):
+    expected = ("robot      planar_2r", "controller pd_gravity", "task       circle", "rms_error", "verify: identical")
+    for text in expected:
         assert text in out
     assert plot.stat().st_size > 10_000 and video.stat().st_size > 10_000
 

@@ -180,7 +180,10 @@ def run_episode(
     Args:
         config: the episode.
         log_path: where to write the MCAP log (None: no log).
-        plant_model, controller_model: replay these exact models instead of building them (``--verify``).
+        plant_model: the compiled plant to simulate instead of building it from the config (``--verify``
+            replays the logged one); None: build it.
+        controller_model: the controller's model to use instead of ``controller_model_for`` (``--verify``
+            replays the logged one); None: build it.
     """
     env = make_env(config, plant_model)
     model = controller_model if controller_model is not None else controller_model_for(env, config)

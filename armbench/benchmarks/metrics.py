@@ -85,7 +85,11 @@ def episode_metrics(
     """Returns the standard metrics of one episode.
 
     Args:
-        t, q, qd, q_ref, tau: the sampled episode (see the module docstring); tau is the applied torque.
+        t: the control instants, shape (N,), s.
+        q: joint positions, shape (N, n), rad (m for prismatic joints).
+        qd: joint velocities, shape (N, n), rad/s (m/s).
+        q_ref: reference joint positions, shape (N, n), rad (m).
+        tau: the applied (clipped) torques, shape (N, n), N m (N).
         torque_limit: shape (n,).
         act_time: wall time of each ``controller.act`` call, shape (N,), s.
         control_period: s.

@@ -57,40 +57,59 @@ def _pivot(rows: list[dict[str, str]], robot: str, suite: Suite) -> list[str]:
 
 
 def write_markdown(rows: list[dict[str, str]], suite: Suite, path: Path) -> Path:
-    """Writes the suite's report: per robot a controller x (scenario, task) table of RMS errors, then one row
-    per episode with every metric.
+    """Writes the suite's Markdown report to path and returns path.
+
+    Per robot a controller x (scenario, task) table of RMS errors, then one row per episode with every metric.
     """
     lines = [f"# armbench suite `{suite.name}`", "", suite.description, ""]
     for robot in dict.fromkeys(row["robot"] for row in rows):
         lines += _pivot(rows, robot, suite)
-    lines += ["## Every episode", "",
-              "Errors in joint units (rad, m for prismatic joints), torques in N m (N), over the whole episode.", ""]  # fmt: skip
+    lines += [
+        "## Every episode",
+        "",
+        "Errors in joint units (rad, m for prismatic joints), torques in N m (N), over the whole episode.",
+        "",
+    ]
     header = ["robot", "scenario", "task", "controller", "seed"] + [title for _, title, _ in _TABLE_COLUMNS]
     lines += ["| " + " | ".join(header + ["diverged"]) + " |", "|" + "---|" * (len(header) + 1)]
     for row in sorted(rows, key=_sort_key):
         cells = [row["robot"], row["scenario"], row["task"], row["label"], row["seed"]]
         cells += [_number(row.get(key, ""), scale) for key, _, scale in _TABLE_COLUMNS]
-        status = "error: " + row["error"] if row.get("error") else ("yes: " + row["reason"] if row.get("diverged") == "True" else "")
+        if row.get("error"):
+            status = "error: " + row["error"]
+        elif row.get("diverged") == "True":
+            status = "yes: " + row["reason"]
+        else:
+            status = ""
         lines.append("| " + " | ".join(cells + [status]) + " |")
     path.write_text("\n".join(lines) + "\n")
     return path
 
 
 def _mean_errors(rows: list[dict[str, str]], robot: str, suite: Suite) -> tuple[list[str], list[tuple], np.ndarray]:
-    """Returns (controller labels, (scenario, task) columns, mean RMS error matrix with NaN for missing or
-    diverged) of one robot, in the suite's order.
+    """Returns one robot's controller labels, (scenario, task) columns and mean RMS errors, in the suite's order.
+
+    The mean RMS error matrix, shape (labels, columns), holds NaN where an episode is missing or diverged.
     """
     robot_rows = [row for row in rows if row["robot"] == robot and not row.get("error")]
     scenario_order, task_order = list(suite.scenarios), list(TASKS)
-    columns = sorted({(row["scenario"], row["task"]) for row in robot_rows},
-                     key=lambda c: (scenario_order.index(c[0]) if c[0] in scenario_order else 99, task_order.index(c[1])))  # fmt: skip
+    columns = sorted(
+        {(row["scenario"], row["task"]) for row in robot_rows},
+        key=lambda c: (scenario_order.index(c[0]) if c[0] in scenario_order else 99, task_order.index(c[1])),
+    )
     present = {row["label"] for row in robot_rows}
     labels = [entry.label for entry in suite.controllers if entry.label in present]
     values = np.full((len(labels), len(columns)), np.nan)
     for i, label in enumerate(labels):
         for j, column in enumerate(columns):
-            errors = [float(r["rms_error"]) for r in robot_rows if r["label"] == label and (r["scenario"], r["task"]) == column
-                      and r.get("diverged") != "True" and r.get("rms_error")]  # fmt: skip
+            errors = [
+                float(r["rms_error"])
+                for r in robot_rows
+                if r["label"] == label
+                and (r["scenario"], r["task"]) == column
+                and r.get("diverged") != "True"
+                and r.get("rms_error")
+            ]
             if errors:
                 values[i, j] = np.mean(errors)
     return labels, columns, values

@@ -52,7 +52,8 @@ def run_one(config: dict[str, Any], label: str, log_path: str | None) -> dict[st
     row.update(result.metrics, diverged=result.diverged, reason=result.reason, steps=result.steps, error="")
     if result.steps:
         history = result.history
-        row["rms_error_per_joint"] = json.dumps([float(f"{v:.6g}") for v in rms_error_per_joint(history.q, history.q_ref)])
+        per_joint = rms_error_per_joint(history.q, history.q_ref)
+        row["rms_error_per_joint"] = json.dumps([float(f"{v:.6g}") for v in per_joint])
     row["joint_units"] = " ".join(result.joint_units)
     return row
 

@@ -164,7 +164,9 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
     scenario_tasks = {}
     for scenario, names in raw.get("scenario_tasks", {}).items():
         if scenario not in scenarios:
-            raise ValueError(f"scenario_tasks names {scenario!r}, which is not in the suite's scenarios {list(scenarios)}")
+            raise ValueError(
+                f"scenario_tasks names {scenario!r}, which is not in the suite's scenarios {list(scenarios)}"
+            )
         scenario_tasks[scenario] = _names(names, f"tasks of scenario {scenario!r}", list(TASKS))
     return Suite(
         name=str(raw.get("name", default_name)),

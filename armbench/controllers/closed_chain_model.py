@@ -117,8 +117,10 @@ class ClosedChainRobotModel:
         return self._tree.torque_limit[self._actuated]
 
     def joint_friction(self) -> tuple[np.ndarray, np.ndarray]:
-        """Returns the joint friction seen at the actuated joints at the last q: dry |G|' F (N m) and the
-        diagonal of G' D G (N m s/rad), F and D the tree's frictionloss and damping, each shape (n,).
+        """Returns the joint friction seen at the actuated joints at the last q, dry and viscous.
+
+        Dry |G|' F (N m) and the diagonal of G' D G (N m s/rad), F and D the tree's frictionloss and damping,
+        each shape (n,).
         """
         dry, viscous = self._tree.joint_friction()
         return np.abs(self._map).T @ dry, np.einsum("ij,i,ij->j", self._map, viscous, self._map)

@@ -60,7 +60,7 @@ class ComputedTorque:
 @register_controller("computed_torque_plus")
 @dataclass
 class ComputedTorquePlus(ComputedTorque):
-    """Computed torque minus C(q, qd) v, with v a first-order filter of the errors (Table 2.1 #11):
+    """Computed torque minus C(q, qd) v, with v a first-order filter of the errors (Table 2.1 #11).
 
     v = -p/(p + lam) de - 1/(p + lam) (Kp e + Kd de), p = d/dt. With x1 = de/(p + lam) and
     x2 = (Kp e + Kd de)/(p + lam) this is v = -(de - lam x1) - x2; both filters are discretised exactly for

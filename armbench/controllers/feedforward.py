@@ -93,7 +93,11 @@ class PDPlus(_ModelBasedPD):
     def model_torque(self, obs: Observation) -> np.ndarray:
         """Returns M(q) qdd_ref + C(q, qd) qd_ref + g(q)."""
         q, qd = obs["q"], obs["qd"]
-        return self.model.mass_matrix(q) @ obs["qdd_ref"] + self.model.coriolis(q, qd, obs["qd_ref"]) + self.model.gravity(q)
+        return (
+            self.model.mass_matrix(q) @ obs["qdd_ref"]
+            + self.model.coriolis(q, qd, obs["qd_ref"])
+            + self.model.gravity(q)
+        )
 
 
 @register_controller("pd_compensation")

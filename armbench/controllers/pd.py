@@ -142,8 +142,10 @@ class PDGravity(PD):
 @register_controller("pd_precomputed_gravity")
 @dataclass
 class PDPrecomputedGravity(PDGravity):
-    """tau = Kp e + Kd de + g(q_ref) (Table 2.1 #6): gravity along the desired path, so it can be tabulated
-    before the run; it equals PD+gravity at a reached set point.
+    """tau = Kp e + Kd de + g(q_ref) (Table 2.1 #6): gravity along the desired path.
+
+    The gravity term can thus be tabulated before the run, and the law equals PD+gravity at a reached set
+    point.
     """
 
     description: ClassVar[str] = "PD plus gravity g(q_ref) along the reference (precomputable)"

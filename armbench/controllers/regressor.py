@@ -46,8 +46,9 @@ def body_wrench_operator(w: np.ndarray, al: np.ndarray, a: np.ndarray) -> tuple[
     """Returns (A_f, A_n), shapes (N, 3, 10): force and moment at O as linear maps of theta_b.
 
     Args:
-        w, al, a: angular velocity, angular acceleration and acceleration of O minus gravity, each in the
-            body frame, shape (N, 3).
+        w: angular velocity of the body, in the body frame, shape (N, 3), rad/s.
+        al: angular acceleration of the body, in the body frame, shape (N, 3), rad/s^2.
+        a: acceleration of O minus gravity (a_O - g), in the body frame, shape (N, 3), m/s^2.
     """
     skew_w = _skew(w)
     a_f = np.zeros((w.shape[0], 3, 10))
@@ -68,7 +69,8 @@ def body_parameters(model: mujoco.MjModel, bodies: np.ndarray) -> np.ndarray:
         com = model.body_ipos[body]
         mujoco.mju_quat2Mat(rotation, model.body_iquat[body])
         frame = rotation.reshape(3, 3)
-        inertia = frame @ np.diag(model.body_inertia[body]) @ frame.T + mass * (com @ com * np.eye(3) - np.outer(com, com))
+        inertia_com = frame @ np.diag(model.body_inertia[body]) @ frame.T
+        inertia = inertia_com + mass * (com @ com * np.eye(3) - np.outer(com, com))
         theta[row, 0] = mass
         theta[row, 1:4] = mass * com
         theta[row, 4:] = inertia[[0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]]

@@ -61,7 +61,8 @@ class RobotModel:
         limit = np.full(self.n, np.inf)
         for actuator in range(self.model.nu):
             joint = self.model.actuator_trnid[actuator, 0]
-            if self.model.actuator_trntype[actuator] == mujoco.mjtTrn.mjTRN_JOINT and self.model.actuator_ctrllimited[actuator]:
+            drives_joint = self.model.actuator_trntype[actuator] == mujoco.mjtTrn.mjTRN_JOINT
+            if drives_joint and self.model.actuator_ctrllimited[actuator]:
                 matches = np.flatnonzero(self._dof_index == self.model.jnt_dofadr[joint])
                 limit[matches] = np.abs(self.model.actuator_ctrlrange[actuator]).max()
         return limit
@@ -165,8 +166,10 @@ class RobotModel:
         are linear in the per-body wrench operators, so those are combined before the single projection.
 
         Args:
-            q, qd: joint positions and velocities, shape (n,).
-            qd_r, qdd_r: reference velocity and acceleration (e.g. qd_ref + Lambda e), shape (n,).
+            q: joint positions, shape (n,), rad (m for prismatic joints).
+            qd: joint velocities, shape (n,), rad/s (m/s).
+            qd_r: reference velocity (e.g. qd_ref + Lambda e), shape (n,), rad/s (m/s).
+            qdd_r: reference acceleration (e.g. qdd_ref + Lambda de), shape (n,), rad/s^2 (m/s^2).
         """
         self._at(q)
         self._ensure_jacobians()
@@ -209,7 +212,9 @@ class RobotModel:
         self.data.qvel[:] = qvel
         mujoco.mj_comVel(self.model, self.data)
         for row, body in enumerate(self._bodies):
-            mujoco.mj_jacDot(self.model, self.data, self._jac_dot_p[row], self._jac_dot_r[row], self.data.xpos[body], body)
+            mujoco.mj_jacDot(
+                self.model, self.data, self._jac_dot_p[row], self._jac_dot_r[row], self.data.xpos[body], body
+            )
         return self._jac_dot_p @ qvel, self._jac_dot_r @ qvel
 
     # -- mismatch studies ------------------------------------------------------------------------

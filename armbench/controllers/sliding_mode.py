@@ -33,8 +33,9 @@ class SlidingMode:
     ``parameter_error`` |theta_hat_j| of the model's, and the joint friction (not part of M, C, g) within
     the same relative error of the model's dry level F_i and viscous coefficient B_i, the torque error is at
     most K_i = sum_j |Y_ij| parameter_error |theta_hat_j| + (1 + parameter_error)(F_i + B_i |qd_i|) + eta_i,
-    which makes |s_i| shrink outside the layer (d/dt 1/2 s' M s <= -eta' |s|). The layer width is Phi_i = K_i / layer_gain_i, so inside it the law is
-    a linear damping -layer_gain s that the sampled loop tolerates; s then stays within |s_i| <= Phi_i.
+    which makes |s_i| shrink outside the layer (d/dt 1/2 s' M s <= -eta' |s|). The layer width is
+    Phi_i = K_i / layer_gain_i, so inside it the law is a linear damping -layer_gain s that the sampled loop
+    tolerates; s then stays within |s_i| <= Phi_i.
 
     Attributes:
         sliding_rate: L, shape (n,), 1/s.
@@ -83,7 +84,10 @@ class SlidingMode:
         regressor = self.model.regressor(obs["q"], qd, qd_r, qdd_r)
         dry, viscous = self._friction_bound
         self._gain = (
-            np.abs(regressor) @ (self.parameter_error * np.abs(self.theta_hat)) + dry + viscous * np.abs(qd) + self.reaching_margin
+            np.abs(regressor) @ (self.parameter_error * np.abs(self.theta_hat))
+            + dry
+            + viscous * np.abs(qd)
+            + self.reaching_margin
         )
         self._layer = self._gain / self.layer_gain
         return regressor @ self.theta_hat - self._gain * np.clip(self._s / self._layer, -1.0, 1.0)

@@ -23,7 +23,10 @@ from armbench.envs.tasks import Reference, Task, make_task
 # MuJoCo's own divergence checks (|value| > 1e10 or NaN). Automatic reset is disabled in the plant
 # (armbench.envs.plant), so a diverged state also stays visible as non-finite numbers.
 _DIVERGENCE_WARNINGS = np.array(
-    [int(w) for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)]
+    [
+        int(w)
+        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
+    ]
 )
 
 
@@ -333,8 +336,9 @@ class ArmEnv(MujocoEnv):
         return self._home_configuration()
 
     def robot_model(self) -> RobotModel | ClosedChainRobotModel:
-        """Returns the exact model of the robot a controller may use (the nominal plant, no scenario);
-        for a closed chain, its dynamics reduced to the actuated joints.
+        """Returns the exact model of the robot a controller may use (the nominal plant, no scenario).
+
+        For a closed chain, its dynamics are reduced to the actuated joints.
         """
         return robot_model_for(self.nominal_model, self.joint_names)
 

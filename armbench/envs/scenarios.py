@@ -87,8 +87,9 @@ SCENARIOS: dict[str, Scenario] = {
 
 
 def combine(first: Scenario, second: Scenario) -> Scenario:
-    """Returns the scenario that applies both (payloads add, friction factors multiply, noises and model
-    errors take the larger).
+    """Returns the scenario that applies both.
+
+    Payloads add, friction factors multiply, noises and model errors take the larger.
     """
     return Scenario(
         name=f"{first.name}+{second.name}",

@@ -148,6 +148,7 @@ class QuinticPointToPoint(_PointToPoint):
     duration: float | None = None  # None: move_time + hold_time
 
     def __post_init__(self) -> None:
+        """Broadcasts offset and start_configuration per joint, then checks that move_time is positive."""
         super().__post_init__()
         if self.move_time <= 0:
             raise ValueError(f"task parameter 'move_time' must be > 0 s, got {self.move_time}")
@@ -182,6 +183,7 @@ class JointSinusoid(Task):
     duration: float = 5.0
 
     def __post_init__(self) -> None:
+        """Broadcasts amplitude and frequency to one value per joint."""
         n = len(self.home)
         self.amplitude = _per_joint(self.amplitude, n, "amplitude")
         self.frequency = _per_joint(self.frequency, n, "frequency")
@@ -298,8 +300,9 @@ class CartesianLine(CartesianPath):
 
 @dataclass
 class CartesianSetPoint(CartesianPath):
-    """A task-space step: the reference jumps at t = 0 to the joints that put the tool (or the platform) at
-    the home pose + offset, and stays there.
+    """A task-space step: the reference jumps at t = 0 to the home pose + offset and stays there.
+
+    The reference holds the joints that put the tool (or the platform) at that pose.
     """
 
     name: ClassVar[str] = "pose_step"

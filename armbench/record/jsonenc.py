@@ -129,6 +129,7 @@ class FlatEncoder:
     """
 
     def __init__(self, fields: Mapping[str, int | None]):
+        """Builds the JSON template, one ``%r`` slot per scalar and per vector element."""
         parts = []
         for name, length in fields.items():
             key = _ENCODER.encode(str(name)).replace("%", "%%")

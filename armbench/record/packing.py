@@ -37,6 +37,7 @@ class SignalPacker:
     """
 
     def __init__(self, topic: str, first: Mapping[str, Any]):
+        """Fixes the keys and shapes from the first dict and builds its encoder."""
         self.topic = topic
         self.keys = frozenset(first)
         if "t" in self.keys:

@@ -100,6 +100,7 @@ class Recorder:
         chunk_size: int = 256 * 1024,
         attachments: Mapping[str, tuple[str, bytes]] = _EMPTY,
     ):
+        """Checks the arguments, creates the file and writes the header, run metadata, model, config and attachments."""
         if not tf_period >= 0:
             raise ValueError(f"tf_period must be >= 0 s, got {tf_period!r}")
         if chunk_size <= 0:
@@ -153,9 +154,11 @@ class Recorder:
         return self._writer.register_channel(topic, "json", schema_id)
 
     def __enter__(self) -> Recorder:
+        """Returns the recorder itself."""
         return self
 
     def __exit__(self, exc_type, exc, tb) -> bool:
+        """Closes the log, as interrupted with the exception's text if one escaped; never swallows it."""
         if exc_type is None:
             self.close()
         else:
@@ -205,9 +208,12 @@ class Recorder:
 
         Args:
             data: the plant's data after the step.
-            q, qd: measured positions and velocities of the controlled joints, shape (n,).
+            q: measured positions of the controlled joints, shape (n,), rad (m for prismatic joints).
+            qd: measured velocities of the controlled joints, shape (n,), rad/s (m/s).
             tau: torque applied after clipping, shape (n,), N m.
-            q_ref, qd_ref, qdd_ref: the reference at t, shape (n,).
+            q_ref: the reference position at t, shape (n,), rad (m).
+            qd_ref: the reference velocity at t, shape (n,), rad/s (m/s).
+            qdd_ref: the reference acceleration at t, shape (n,), rad/s^2 (m/s^2).
             signals: the controller's signals() (keys and shapes fixed by the first step).
             plant: per-step plant quantities from the env's info (keys fixed likewise).
 

@@ -85,8 +85,9 @@ def christoffel_matrix(q, qd, m0):
 
 
 def test_coriolis_matrix_is_christoffel_form_and_mdot_minus_2c_is_skew():
-    """C(q, qd) v from the polarization identity equals the hand-derived Christoffel matrix, and
-    dM/dt - 2C is skew-symmetric.
+    """C(q, qd) is the hand-derived Christoffel matrix, and dM/dt - 2C is skew-symmetric.
+
+    C(q, qd) v comes from the polarization identity.
     """
     robot_model = RobotModel(plant_model(0.0), JOINTS)
     for q, qd, v in random_states(30, seed=3):

@@ -48,15 +48,18 @@ class RaisesAtStep100:
     description: ClassVar[str] = "raises an exception at its 100th call"
 
     def reset(self, model, period):
+        """Zeroes the call counter."""
         self.calls = 0
 
     def act(self, obs):
+        """Returns zero torque, and raises at the 100th call."""
         self.calls += 1
         if self.calls == 100:
             raise RuntimeError("controller blew up")
         return np.zeros(2)
 
     def signals(self):
+        """Returns the number of calls so far."""
         return {"calls": float(self.calls)}
 
 

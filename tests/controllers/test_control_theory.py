@@ -22,8 +22,9 @@ def wrong_model(robot, error=0.3, seed=0):
 
 @pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
 def test_computed_torque_with_the_exact_model_gives_linear_error_dynamics(robot, scenario):
-    """E'' + Kd e' + Kp e = 0 holds exactly at each sampling instant (plant forward dynamics), and over
-    each zero-order-hold interval the residual is first order in the period: it halves when T halves.
+    """E'' + Kd e' + Kp e = 0 holds exactly at each sampling instant (plant forward dynamics).
+
+    Over each zero-order-hold interval the residual is first order in the period: it halves when T halves.
     """
     residuals = {}
     for period in (0.001, 0.0005):
@@ -49,8 +50,9 @@ def test_computed_torque_with_the_exact_model_gives_linear_error_dynamics(robot,
 
 @pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
 def test_pd_plus_lyapunov_function_does_not_increase(robot, scenario):
-    """V = 1/2 de' M(q) de + 1/2 e' Kp e (Paden-Panja) decreases along a run from a perturbed start; the only
-    increases are sampling effects below 1e-6 V(0).
+    """V = 1/2 de' M(q) de + 1/2 e' Kp e (Paden-Panja) decreases along a run from a perturbed start.
+
+    The only increases are sampling effects below 1e-6 V(0).
     """
     trace = run_closed_loop(robot, "pd_plus", "sinusoid", scenario=scenario, duration=3.0, initial_noise=0.1)
     plant = RobotModel(trace.env.model, trace.env.joint_names)
@@ -64,8 +66,10 @@ def test_pd_plus_lyapunov_function_does_not_increase(robot, scenario):
 
 @pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
 def test_slotine_li_lyapunov_function_does_not_increase(robot, scenario):
-    """V = 1/2 s' M(q) s + 1/2 theta_err' Gamma^-1 theta_err (Slotine-Li) decreases along a run that starts
-    from a 30 % wrong model; the only increases are sampling effects below 1e-3 V(0) per step.
+    """V = 1/2 s' M(q) s + 1/2 theta_err' Gamma^-1 theta_err (Slotine-Li) decreases from a 30 % wrong model.
+
+    V decreases along a run that starts from a 30 % wrong model; the only increases are sampling effects
+    below 1e-3 V(0) per step.
     """
     trace = run_closed_loop(robot, "adaptive", "sinusoid", scenario=scenario, duration=3.0, model=wrong_model(robot))
     plant = RobotModel(trace.env.model, trace.env.joint_names)
@@ -74,14 +78,17 @@ def test_slotine_li_lyapunov_function_does_not_increase(robot, scenario):
     theta_hat = np.vstack([law.theta_initial] + [signals["theta_hat"] for signals in trace.signals[:-1]])
     s = np.array([signals["s"] for signals in trace.signals])
     lyapunov = np.array([0.5 * s[k] @ plant.mass_matrix(trace.q[k]) @ s[k]
-                         + 0.5 * np.sum((theta_hat[k] - theta_true) ** 2 / law.gamma) for k in range(len(s))])  # fmt: skip
+                         + 0.5 * np.sum((theta_hat[k] - theta_true) ** 2 / law.gamma)
+                         for k in range(len(s))])  # fmt: skip
     assert np.diff(lyapunov).max() <= 1e-3 * lyapunov[0]
     assert lyapunov[-1] < lyapunov[0]
 
 
 def test_adaptive_law_learns_a_30_percent_wrong_puma_model_under_persistent_excitation():
-    """On the frictionless PUMA with a 30 % wrong model and six incommensurate sinusoids (0.37-0.92 Hz), the
-    RMS error of the last second is below a tenth of the first second's, and the estimates stay bounded.
+    """The adaptive law learns a 30 % wrong model of the frictionless PUMA under persistent excitation.
+
+    With six incommensurate sinusoids (0.37-0.92 Hz) as the excitation, the RMS error of the last second is
+    below a tenth of the first second's, and the estimates stay bounded.
     """
     frequencies = (1.5 * np.array([0.25, 0.31, 0.37, 0.43, 0.53, 0.61])).tolist()
     trace = run_closed_loop("puma560", "adaptive", "sinusoid", scenario="model_error+friction_off", duration=30.0,
@@ -107,7 +114,9 @@ def test_parameter_projection_keeps_the_estimates_in_their_box():
 @pytest.mark.parametrize("robot", ["planar_2r", "puma560"])
 @pytest.mark.parametrize("task", ["step", "sinusoid"])
 def test_sliding_variable_stays_in_the_boundary_layer_after_reaching_it(robot, task):
-    """With a 30 % wrong model (and, on the PUMA, the plant's friction), once |s_i| <= Phi_i for every joint
+    """The sliding variable stays in the boundary layer once it has reached it, despite a 30 % wrong model.
+
+    With a 30 % wrong model (and, on the PUMA, the plant's friction), once |s_i| <= Phi_i for every joint
     it stays there: the switching gain from the stated bounds dominates the model error.
     """
     trace = run_closed_loop(robot, "sliding_mode", task, model=wrong_model(robot), initial_noise=0.05)
@@ -122,11 +131,15 @@ def test_sliding_variable_stays_in_the_boundary_layer_after_reaching_it(robot, t
 
 @pytest.mark.parametrize("robot", ["planar_2r", "puma560"])
 def test_on_the_model_error_scenario_adaptation_beats_a_wrong_computed_torque(robot):
-    """Computed torque with the wrong model tracks worse than with the right one, and Slotine-Li, which
+    """On the model_error scenario, Slotine-Li beats computed torque that has the same wrong model.
+
+    Computed torque with the wrong model tracks worse than with the right one, and Slotine-Li, which
     starts from the same wrong model, beats it over a long run.
     """
+
     def rms(controller, scenario):
-        return run_episode(RunConfig(robot, controller, "sinusoid", scenario=scenario, duration=15.0)).metrics["rms_error"]
+        config = RunConfig(robot, controller, "sinusoid", scenario=scenario, duration=15.0)
+        return run_episode(config).metrics["rms_error"]
 
     wrong_computed_torque = rms("computed_torque", "model_error")
     assert wrong_computed_torque > rms("computed_torque", "nominal")

@@ -21,12 +21,14 @@ class ConstantTorque:
     torque: object = 0.0
 
     def reset(self, model, period):
-        pass
+        """Does nothing: the law has no state."""
 
     def act(self, obs):
+        """Returns the constant torque."""
         return np.array(self.torque, dtype=float)
 
     def signals(self):
+        """Returns no signals."""
         return {}
 
 
@@ -71,14 +73,16 @@ def test_default_pd_gains_follow_the_documented_design_rule():
 
 @pytest.mark.parametrize("robot", list(ROBOTS))
 def test_default_gains_keep_the_default_step_within_the_torque_limits(robot):
-    """On every robot, PD's Kp times the default step offset plus the gravity at home stays below the
-    actuator limits: the designed gains are sized to the robot.
+    """PD's Kp times the default step offset plus the gravity at home stays below every robot's actuator limits.
+
+    The designed gains are sized to the robot.
     """
     env = ArmEnv(robot, task="step")
     controller = make_controller("pd", env)
     offset = np.abs(env.robot.task_defaults["step"]["offset"])
     gravity = np.abs(env.robot_model().gravity(env.home_configuration))
-    assert np.all(controller.kp * offset + gravity < env.torque_limit), (controller.kp * offset + gravity, env.torque_limit)
+    peak = controller.kp * offset + gravity
+    assert np.all(peak < env.torque_limit), (peak, env.torque_limit)
 
 
 def test_gain_overrides_are_broadcast_and_keep_the_other_defaults():

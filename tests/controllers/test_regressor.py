@@ -32,6 +32,7 @@ JOINTS = ("j1", "j2", "j3")
 
 @pytest.fixture(scope="module")
 def chain():
+    """Returns the compiled 3-joint test chain."""
     return mujoco.MjModel.from_xml_string(CHAIN_XML)
 
 

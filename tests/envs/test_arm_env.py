@@ -19,7 +19,11 @@ ENV_IDS = [spec.env_id for spec in ROBOTS.values()]
 
 # Deliberate departures from Gymnasium's recommendations, not defects: actions are physical torques with the
 # actuators' real limits (not [-1, 1]), and joint states have no a-priori bound.
-_EXPECTED_RECOMMENDATIONS = ("symmetric and normalized space", "minimum value is -infinity", "maximum value is infinity")
+_EXPECTED_RECOMMENDATIONS = (
+    "symmetric and normalized space",
+    "minimum value is -infinity",
+    "maximum value is infinity",
+)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -29,8 +29,9 @@ def test_planar_paths_hold_the_rail_and_the_tool_angle():
 
 
 def test_spatial_paths_are_smooth_and_reach_the_pose():
-    """The 7-DOF circle's joint reference reproduces the flange path with the home orientation, and its
-    redundancy resolution is smooth enough to differentiate (bounded joint accelerations).
+    """The 7-DOF circle's joint reference reproduces the flange path with the home orientation.
+
+    Its redundancy resolution is smooth enough to differentiate (bounded joint accelerations).
     """
     env = ArmEnv("roboturb", task="circle")
     positions, rotations = roboturb.forward_kinematics(env.reference.q[::25])

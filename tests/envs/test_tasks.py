@@ -58,7 +58,8 @@ def circle_derivatives(t, task):
     r = task.radius
     p = centre + r * np.c_[np.cos(phi), np.sin(phi)]
     p_dot = r * np.c_[-np.sin(phi), np.cos(phi)] * rate[:, None]
-    p_ddot = r * (np.c_[-np.sin(phi), np.cos(phi)] * acceleration[:, None] - np.c_[np.cos(phi), np.sin(phi)] * rate[:, None] ** 2)
+    tangent, radial = np.c_[-np.sin(phi), np.cos(phi)], np.c_[np.cos(phi), np.sin(phi)]
+    p_ddot = r * (tangent * acceleration[:, None] - radial * rate[:, None] ** 2)
     return p, p_dot, p_ddot
 
 

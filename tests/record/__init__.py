@@ -1,0 +1,1 @@
+"""Tests of armbench.record: the MCAP recorder, its encoders and the log reader."""

@@ -56,6 +56,7 @@ METADATA = {"armbench": "0.1.0", "robot": "record_test", "seed": 7, "timestep": 
 
 @pytest.fixture
 def model() -> mujoco.MjModel:
+    """Returns the compiled 3-joint test arm."""
     return mujoco.MjModel.from_xml_string(MODEL_XML)
 
 
@@ -66,11 +67,13 @@ class Written:
     topics: dict[str, dict[str, list]] = field(default_factory=dict)
 
     def add(self, topic: str, **fields) -> None:
+        """Appends a copy of each field's value to that field's column of the topic."""
         columns = self.topics.setdefault(topic, {})
         for name, value in fields.items():
             columns.setdefault(name, []).append(np.array(value, dtype=float, copy=True))
 
     def arrays(self) -> dict[str, dict[str, np.ndarray]]:
+        """Returns every column stacked into one array, per topic and field."""
         return {t: {k: np.stack(v) for k, v in cols.items()} for t, cols in self.topics.items()}
 
 

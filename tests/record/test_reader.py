@@ -30,6 +30,7 @@ def _records(raw: bytes):
 
 @pytest.fixture
 def full_log(tmp_path, model):
+    """Records a complete 1500-step run in small chunks; returns its path and what read_log gives."""
     path = tmp_path / "full.mcap"
     record(path, model, 1500, chunk_size=CHUNK)
     return path, read_log(path)

@@ -8,7 +8,9 @@ from armbench.envs.robots.planar_2r import PLANAR_2R
 from armbench.envs.robots.puma560 import PUMA560
 from armbench.envs.robots.roboturb import ROBOTURB, ROBOTURB_PLANAR
 
-ROBOTS: dict[str, RobotSpec] = {spec.name: spec for spec in (PLANAR_2R, PUMA560, PARALLEL_3RRR, ROBOTURB_PLANAR, ROBOTURB)}
+ROBOTS: dict[str, RobotSpec] = {
+    spec.name: spec for spec in (PLANAR_2R, PUMA560, PARALLEL_3RRR, ROBOTURB_PLANAR, ROBOTURB)
+}
 
 
 def get_robot(name: str) -> RobotSpec:

@@ -15,8 +15,10 @@ _SPATIAL_HOME_ROTATION = spatial.forward_kinematics(spatial.HOME)[1]
 
 
 def _planar_inverse_path(poses: np.ndarray, q_start: np.ndarray) -> np.ndarray:
-    """Returns the closed-form PRRR inverse kinematics along a tool path (x, y, theta_P), with the rail held
-    where it starts (the redundancy resolved by fixing L_A) and the elbow mode of q_start.
+    """Returns the closed-form PRRR inverse kinematics along a tool path (x, y, theta_P).
+
+    The rail is held where it starts (the redundancy resolved by fixing L_A), and the elbow mode is that of
+    q_start.
     """
     q = planar.inverse_kinematics(poses, q_start[0], elbow=planar.elbow_of(q_start))
     return unwrap_path(q, q_start, _PLANAR_REVOLUTE)
@@ -28,8 +30,10 @@ def _spatial_position(q: np.ndarray) -> np.ndarray:
 
 
 def _spatial_inverse_path(positions: np.ndarray, q_start: np.ndarray) -> np.ndarray:
-    """Returns the redundancy-resolved inverse kinematics along a flange path with the home orientation held:
-    damped least squares warm-started sample by sample, the null space pulled towards home (rail mid-stroke).
+    """Returns the redundancy-resolved inverse kinematics along a flange path with the home orientation held.
+
+    Damped least squares, warm-started sample by sample, with the null space pulled towards home (rail
+    mid-stroke).
     """
     rotations = np.broadcast_to(_SPATIAL_HOME_ROTATION, (len(positions), 3, 3))
     path = spatial.joint_path(positions, rotations, q_start)

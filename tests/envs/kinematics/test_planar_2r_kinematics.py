@@ -10,6 +10,7 @@ from armbench.envs.robots import get_robot
 
 @pytest.fixture(scope="module")
 def model():
+    """Returns the compiled planar 2R scene."""
     return mujoco.MjModel.from_xml_path(str(get_robot("planar_2r").scene_path))
 
 
