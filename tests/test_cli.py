@@ -104,7 +104,9 @@ def test_console_script_answers():
 def test_bench_appends_in_line_with_a_results_file_from_an_older_version(capsys, tmp_path):
     """A CSV written with fewer columns is rewritten under the current header before rows are appended."""
     suite = tmp_path / "tiny.toml"
-    suite.write_text('name = "tiny"\nrobots = ["planar_2r"]\ntasks = ["step"]\nduration = 0.2\ncontrollers = [{name = "pd"}]\n')
+    suite.write_text(
+        'name = "tiny"\nrobots = ["planar_2r"]\ntasks = ["step"]\nduration = 0.2\ncontrollers = [{name = "pd"}]\n'
+    )
     output = tmp_path / "results"
     output.mkdir()
     (output / "tiny.csv").write_text("robot,controller,rms_error,config_id\nplanar_2r,pid,0.5,old\n")

@@ -91,8 +91,11 @@ def run_suite(
 
 
 def _rewrite_for_appending(path: Path) -> None:
-    """Drops rows of episodes that raised (a re-run tries them again), and rewrites a CSV written with
-    other columns (an older armbench) under the current header, so appended rows line up."""
+    """Rewrites the results CSV, if needed, so that new rows can be appended to it.
+
+    Rows of episodes that raised are dropped (a re-run tries them again), and a CSV written with other
+    columns (an older armbench) is rewritten under the current header, so appended rows line up.
+    """
     if not path.exists():
         return
     with path.open(newline="") as handle:
