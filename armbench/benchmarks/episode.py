@@ -19,6 +19,7 @@ import numpy as np
 import armbench
 from armbench.benchmarks.metrics import episode_metrics
 from armbench.controllers import RobotModel, make_controller
+from armbench.controllers.base import Observation
 from armbench.controllers.closed_chain_model import perturbed_robot_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
@@ -193,6 +194,7 @@ def run_episode(
     history = History.empty(env.n_steps, env.n_joints, env.model.nq, env.model.nv)
     recorder = _open_recorder(log_path, env, config, controller, model) if log_path else None
     diverged, reason, steps = False, "", 0
+    noisy = bool(env.scenario.position_noise or env.scenario.velocity_noise)  # then log what the controller saw
     try:
         for k in range(env.n_steps):
             start = time.perf_counter()
@@ -212,7 +214,7 @@ def run_episode(
                 recorder.log_step(
                     data, q=q, qd=qd, tau=applied, q_ref=obs["q_ref"], qd_ref=obs["qd_ref"],
                     qdd_ref=obs["qdd_ref"], signals={"act_time": history.act_time[k], **controller.signals()},
-                    plant=_plant_signals(info, applied, tau),
+                    plant=_plant_signals(info, applied, tau, obs if noisy else None),
                 )  # fmt: skip
             steps = k + 1
             obs, _, terminated, _, info = env.step(tau)
@@ -235,10 +237,18 @@ def run_episode(
     return EpisodeResult(config, metrics, diverged, reason, steps, history, env.joint_units)
 
 
-def _plant_signals(info: dict[str, Any], applied: np.ndarray, commanded: np.ndarray) -> dict[str, Any]:
-    """Returns the per-step plant quantities logged on /armbench/plant (taken from the env's info)."""
+def _plant_signals(
+    info: dict[str, Any], applied: np.ndarray, commanded: np.ndarray, measured: Observation | None
+) -> dict[str, Any]:
+    """Returns the per-step plant quantities logged on /armbench/plant.
+
+    They come from the env's info, plus, when the scenario adds sensor noise, the readings the controller saw
+    (``q_measured``, ``qd_measured``; the state topic holds the true values).
+    """
     signals = {"end_effector_position": info["end_effector_position"],
                "clipped": float(np.count_nonzero(applied != commanded))}  # fmt: skip
+    if measured is not None:
+        signals["q_measured"], signals["qd_measured"] = measured["q"], measured["qd"]
     for key in _LOGGED_INFO:
         if key in info:
             signals[key] = np.asarray(info[key], dtype=float)

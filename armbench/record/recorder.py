@@ -208,8 +208,9 @@ class Recorder:
 
         Args:
             data: the plant's data after the step.
-            q: measured positions of the controlled joints, shape (n,), rad (m for prismatic joints).
-            qd: measured velocities of the controlled joints, shape (n,), rad/s (m/s).
+            q: positions of the controlled joints (the plant's true values), shape (n,), rad (m for prismatic
+                joints).
+            qd: velocities of the controlled joints (true values), shape (n,), rad/s (m/s).
             tau: torque applied after clipping, shape (n,), N m.
             q_ref: the reference position at t, shape (n,), rad (m).
             qd_ref: the reference velocity at t, shape (n,), rad/s (m/s).

@@ -34,7 +34,11 @@ def test_fresh_run_re_simulates_with_zero_difference(tmp_path):
     path = tmp_path / "run.mcap"
     run_episode(RunConfig("planar_2r", "pd_gravity", "sinusoid", scenario="sensor_noise", seed=4,
                           duration=0.5), log_path=path)  # fmt: skip
-    result = verify(read_log(path))
+    log = read_log(path)
+    plant, state = log.topics["/armbench/plant"], log.topics["/armbench/state"]
+    noise = plant["q_measured"] - state["q"]  # what the controller saw, next to the truth
+    assert 0.5e-3 < noise.std() < 2e-3  # the scenario's 1e-3 rad
+    result = verify(log)
     assert result.steps_logged == result.steps_simulated == 500
     assert result.max_abs_difference == {"t": 0.0, "qpos": 0.0, "qvel": 0.0, "tau": 0.0}
     assert result.identical
