@@ -15,8 +15,9 @@ HOLD_HOME = {"offset": 0.0}  # a step task whose goal is the start: hold home
 @pytest.mark.parametrize("robot", list(ROBOTS))
 @pytest.mark.parametrize("controller", [name for name in controller_names() if name not in MODEL_FREE])
 def test_every_model_based_law_holds_home_on_every_robot(robot, controller):
-    """Started at rest at home with home as the reference, a law with the exact model keeps the robot there
-    (its torque is the gravity torque that makes home an equilibrium).
+    """A law with the exact model keeps the robot at rest at home when home is the reference.
+
+    Its torque there is the gravity torque that makes home an equilibrium.
     """
     result = run_episode(RunConfig(robot, controller, "step", task_params=HOLD_HOME, duration=1.0))
     assert not result.diverged
