@@ -10,6 +10,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from mujoco_reference import inverse_dynamics
 
 ASSET_DIR = Path(__file__).parents[2] / "armbench" / "assets" / "puma560"
 JOINTS = (
@@ -111,21 +112,6 @@ def _bias(model: mujoco.MjModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
     return data.qfrc_bias.copy()
 
 
-def _rigid_body_torque(
-    model: mujoco.MjModel, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
-) -> np.ndarray:
-    """Returns M(q) qdd + C(q, qd) qd + g(q), N m, from `mj_rne`.
-
-    `mj_rne` runs the recursion over the bodies only; MuJoCo keeps the armature (the reflected rotor
-    inertia G^2 Jm) as a joint property that `mj_fullM` adds to M, so it is added here.
-    """
-    data = mujoco.MjData(model)
-    data.qpos[:], data.qvel[:] = q, qd
-    mujoco.mj_forward(model, data)
-    data.qacc[:] = qdd
-    torque = np.zeros(model.nv)
-    mujoco.mj_rne(model, data, 1, torque)
-    return torque + model.dof_armature * qdd
 
 
 def _izz3_fix_torque(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
@@ -235,8 +221,8 @@ def test_data_fixes_change_only_what_their_closed_form_predicts(model, source_mo
             _mass_matrix(model, q), expected_mass, rtol=0, atol=1e-12, err_msg=f"{q}"
         )
         np.testing.assert_allclose(
-            _rigid_body_torque(model, q, qd, qdd),
-            _rigid_body_torque(source_model, q, qd, qdd) + _izz3_fix_torque(q, qd, qdd),
+            inverse_dynamics(model, q, qd, qdd),
+            inverse_dynamics(source_model, q, qd, qdd) + _izz3_fix_torque(q, qd, qdd),
             rtol=0,
             atol=1e-12,
             err_msg=f"q={q} qd={qd} qdd={qdd}",
@@ -261,14 +247,14 @@ def test_inverse_dynamics_matches_toolbox_rne(model, source_model):
     """M qdd + C qd + g (mj_rne + armature) equals RTB rne (no friction) at the toolbox's state."""
     q = model.key("qn").qpos
     np.testing.assert_allclose(
-        _rigid_body_torque(source_model, q, RNE_QD, RNE_QDD),
+        inverse_dynamics(source_model, q, RNE_QD, RNE_QDD),
         RNE_FRICTIONLESS,
         rtol=0,
         atol=PRINTED_ATOL,
         err_msg="source data",
     )
     np.testing.assert_allclose(
-        _rigid_body_torque(model, q, RNE_QD, RNE_QDD),
+        inverse_dynamics(model, q, RNE_QD, RNE_QDD),
         np.array(RNE_FRICTIONLESS) + _izz3_fix_torque(q, RNE_QD, RNE_QDD),
         rtol=0,
         atol=PRINTED_ATOL,

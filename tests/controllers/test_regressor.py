@@ -3,6 +3,7 @@
 import mujoco
 import numpy as np
 import pytest
+from mujoco_reference import inverse_dynamics
 
 from armbench.controllers import RobotModel
 
@@ -36,25 +37,16 @@ def chain():
     return mujoco.MjModel.from_xml_string(CHAIN_XML)
 
 
-def mujoco_inverse_dynamics(model, q, qd, qdd):
-    """Returns mj_rne (M qdd + c + g without armature) plus the armature torque."""
-    data = mujoco.MjData(model)
-    data.qpos[:], data.qvel[:] = q, qd
-    mujoco.mj_forward(model, data)
-    data.qacc[:] = qdd
-    result = np.zeros(model.nv)
-    mujoco.mj_rne(model, data, 1, result)
-    return result + model.dof_armature * qdd
 
 
-def test_regressor_times_parameters_is_mujoco_inverse_dynamics(chain):
+def test_regressor_times_parameters_is_inverse_dynamics(chain):
     """Y(q, qd, qd, qdd) theta = mj_rne + armature qdd to 1e-9 at random states."""
     robot = RobotModel(chain, JOINTS)
     theta = robot.parameters()
     assert len(theta) == len(robot.parameter_names()) == 3 * 10 + 3
     for q, qd, qdd in np.random.default_rng(0).normal(0, 2, size=(20, 3, 3)):
         np.testing.assert_allclose(robot.regressor(q, qd, qd, qdd) @ theta,
-                                   mujoco_inverse_dynamics(chain, q, qd, qdd), atol=1e-9)  # fmt: skip
+                                   inverse_dynamics(chain, q, qd, qdd), atol=1e-9)  # fmt: skip
 
 
 def test_regressor_with_reference_velocity_uses_the_christoffel_coriolis(chain):
@@ -103,6 +95,6 @@ def test_regressor_of_every_serial_robot_reproduces_its_inverse_dynamics(robot):
     for _ in range(10):
         q = env.home_configuration + rng.normal(0, 0.3, model.nv)
         qd, qdd = rng.normal(0, 1, (2, model.nv))
-        expected = mujoco_inverse_dynamics(model, q, qd, qdd)
+        expected = inverse_dynamics(model, q, qd, qdd)
         np.testing.assert_allclose(robot_model.regressor(q, qd, qd, qdd) @ theta, expected,
                                    atol=1e-9 * max(1.0, np.abs(expected).max()))  # fmt: skip
