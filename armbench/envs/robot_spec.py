@@ -76,8 +76,3 @@ class RobotSpec:
     def scene_path(self) -> Path:
         """Returns the path of the scene MJCF."""
         return ASSETS_DIR / self.name / self.scene_file
-
-    @property
-    def n_joints(self) -> int:
-        """Returns the number of controlled joints."""
-        return len(self.joints)

@@ -10,7 +10,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from armbench.benchmarks.metrics import episode_metrics
+from armbench.benchmarks.metrics import METRIC_UNITS, episode_metrics
 from armbench.envs.plant import model_from_bytes
 from armbench.record.errors import LogReadError
 from armbench.record.reader import RunLog
@@ -90,8 +90,6 @@ def summary(log: RunLog) -> str:
     if log.truncated:
         lines.append("warning    the file was cut short (no footer); this is the readable prefix")
     units = {"rad": "joint units", "N m": "N m (N)", "s": "s", "J": "J", "-": ""}
-    from armbench.benchmarks.metrics import METRIC_UNITS
-
     for key, value in log_metrics(log).items():
         lines.append(f"  {key:<18} {value:.6g} {units.get(METRIC_UNITS.get(key, ''), '')}")
     return "\n".join(lines)
