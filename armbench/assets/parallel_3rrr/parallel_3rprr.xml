@@ -35,10 +35,11 @@
         lead-screw drive of lead p = 0.01 m/rev and rotor inertia Jm = 2.5e-6 kg m^2 (motor torque
         20 * 0.01 / (2 pi) = 0.032 N m); armature = Jm (2 pi / p)^2 = 2.5e-6 * 628.3^2 = 0.987 kg.
         Assumed viscous loss damping = 2 N s/m. End stops as stiff as the timestep allows (solreflimit =
-        2 timesteps): under 20 N bang-bang the slider overtravels the stroke by < 1 mm (README.md). -->
+        2 timesteps, impedance 0.99-0.999): under 20 N bang-bang the slider overtravels the stroke by < 1 mm
+        (README.md). -->
       <default class="linear_drive">
         <joint type="slide" axis="1 0 0" range="-0.05 0.05" armature="0.987" damping="2" frictionloss="0"
-          solreflimit="0.0005 1" solimplimit="0.95 0.99 0.001 0.5 2"/>
+          solreflimit="0.0005 1" solimplimit="0.99 0.999 0.001 0.5 2"/>
         <motor gear="1" ctrlrange="-20 20"/>
       </default>
       <!-- Passive joints: frictionless, as in the thesis statics (assumption). -->
