@@ -2,7 +2,8 @@
 
 __version__ = "0.1.0"
 
-from armbench.controllers import RobotModel, make_controller  # noqa: E402
+from armbench.controllers import make_controller  # noqa: E402
+from armbench.dynamics import RobotModel  # noqa: E402
 from armbench.envs import ArmEnv  # noqa: E402
 from armbench.envs.registration import register_envs  # noqa: E402
 

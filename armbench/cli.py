@@ -145,7 +145,8 @@ def _command_bench(args: argparse.Namespace) -> int:
 
 def _command_replay(args: argparse.Namespace) -> int:
     """Prints a log's summary; optionally plots, renders or re-simulates it."""
-    from armbench.record import read_log, replay
+    from armbench.benchmarks import replay
+    from armbench.record import read_log
 
     log = read_log(args.log)
     print(replay.summary(log))

@@ -18,9 +18,9 @@ import numpy as np
 
 import armbench
 from armbench.benchmarks.metrics import episode_metrics
-from armbench.controllers import RobotModel, make_controller
+from armbench.controllers import make_controller
 from armbench.controllers.base import Observation
-from armbench.controllers.closed_chain_model import perturbed_robot_model_for
+from armbench.dynamics import DynamicsModel, perturbed_robot_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
 
@@ -158,7 +158,7 @@ def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None) -> Ar
     )
 
 
-def controller_model_for(env: ArmEnv, config: RunConfig) -> RobotModel:
+def controller_model_for(env: ArmEnv, config: RunConfig) -> DynamicsModel:
     """Returns the controller's belief: the nominal robot, perturbed when the scenario says so."""
     error = env.scenario.model_error
     if not error:
@@ -171,7 +171,7 @@ def run_episode(
     config: RunConfig,
     log_path: str | Path | None = None,
     plant_model: mujoco.MjModel | None = None,
-    controller_model: RobotModel | None = None,
+    controller_model: DynamicsModel | None = None,
 ) -> EpisodeResult:
     """Runs one episode and returns its metrics and history; optionally logs it to MCAP.
 
@@ -212,7 +212,7 @@ def run_episode(
             history.loop_closure_error[k] = info.get("loop_closure_error", np.nan)
             if recorder is not None:
                 recorder.log_step(
-                    data, q=q, qd=qd, tau=applied, q_ref=obs["q_ref"], qd_ref=obs["qd_ref"],
+                    data.time, data.qpos, data.qvel, q=q, qd=qd, tau=applied, q_ref=obs["q_ref"], qd_ref=obs["qd_ref"],
                     qdd_ref=obs["qdd_ref"], signals={"act_time": history.act_time[k], **controller.signals()},
                     plant=_plant_signals(info, applied, tau, obs if noisy else None),
                 )  # fmt: skip
@@ -259,7 +259,7 @@ def _plant_signals(
 _LOGGED_INFO = ("speed_limit_exceeded", "platform_pose", "loop_closure_error")
 
 
-def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, model: RobotModel):
+def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, model: DynamicsModel):
     """Returns a Recorder for the episode, with the models and the configuration attached."""
     from armbench.record import Recorder
 

@@ -181,7 +181,7 @@ class Verification:
 def verify(log: RunLog) -> Verification:
     """Re-simulates the run from the attached models and configuration and compares it with the log."""
     from armbench.benchmarks.episode import RunConfig, run_episode
-    from armbench.controllers.closed_chain_model import robot_model_for
+    from armbench.dynamics import robot_model_for
 
     state = _require(log, STATE)
     config = RunConfig.from_dict(log.config)

@@ -1,4 +1,4 @@
-"""Controllers: the protocol, the registry, the laws, and RobotModel."""
+"""Controllers: the protocol, the registry and the laws; they see the robot through ``armbench.dynamics``."""
 
 # Importing the law modules registers them; this order (Sasaki's Table 2.1, then adaptive and sliding mode)
 # is the order of `armbench list` and of the reports.
@@ -16,11 +16,9 @@ from armbench.controllers.base import (
     make_controller,
     register_controller,
 )
-from armbench.controllers.robot_model import RobotModel
 
 __all__ = [
     "Controller",
-    "RobotModel",
     "controller_names",
     "designed_gains",
     "gain_names",

@@ -9,18 +9,19 @@ import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
-from armbench.controllers.robot_model import RobotModel
+from armbench.dynamics import DynamicsModel
 from armbench.controllers.sliding_surface import sliding_reference
 
-# Floors of the adaptation-gain scale per parameter kind (kg, kg m, kg m^2, kg m^2): a parameter whose
-# initial estimate is zero (a product of inertia, say) still adapts at a sensible rate.
-_SCALE_FLOORS = {"m": 1e-2, "mc": 1e-3, "I": 1e-4, "armature": 1e-3}
+# Floors of the adaptation-gain scale per parameter kind (kg, kg m, kg m^2, kg m^2, N m s/rad, N m): a
+# parameter whose initial estimate is zero (a product of inertia, a frictionless joint) still adapts at a
+# sensible rate.
+_SCALE_FLOORS = {"m": 1e-2, "mc": 1e-3, "I": 1e-4, "armature": 1e-3, "viscous": 1e-2, "coulomb": 1e-2}
 
 
 def _kind(name: str) -> str:
-    """Returns the kind of a parameter named ``<body>.<parameter>`` or ``<joint>.armature``."""
+    """Returns the kind of a parameter named ``<body>.<parameter>`` or ``<joint>.<armature|viscous|coulomb>``."""
     parameter = name.rsplit(".", 1)[1]
-    for prefix in ("armature", "mc", "I"):
+    for prefix in ("armature", "viscous", "coulomb", "mc", "I"):
         if parameter.startswith(prefix):
             return prefix
     return "m"
@@ -37,9 +38,11 @@ class SlotineLi:
     """tau = Y(q, qd, qd_r, qdd_r) theta_hat - K_D s,  d(theta_hat)/dt = -Gamma Y' s.
 
     With e = q_ref - q: qd_r = qd_ref + L e, qdd_r = qdd_ref + L de, s = qd - qd_r. Y is the regressor of
-    the controller's RobotModel (its kinematics are exact; its inertial parameters are only the initial
-    estimate theta_hat(0)). V = 1/2 s' M s + 1/2 theta_err' Gamma^-1 theta_err has dV/dt = -s' K_D s <= 0,
-    so s -> 0 and e -> 0; the estimates converge only under persistent excitation.
+    the controller's dynamics model (its kinematics are exact; its inertial and friction parameters are only
+    the initial estimate theta_hat(0)), friction columns included, evaluated at qd_r: the law adapts the
+    viscous and Coulomb coefficients too. V = 1/2 s' M s + 1/2 theta_err' Gamma^-1 theta_err has
+    dV/dt = -s' (K_D + D) s - s' F (sgn(qd) - sgn(qd_r)) <= -s' K_D s (the sign is monotone), so s -> 0 and
+    e -> 0; the estimates converge only under persistent excitation.
 
     Gamma = adaptation_rate * diag(scale^2), scale the natural size of each parameter (its initial value,
     with a floor per kind), so every parameter adapts at a comparable relative rate. The update is an Euler
@@ -67,7 +70,7 @@ class SlotineLi:
         m, w = context.inertia, context.bandwidth
         return {"kd": 2 * m * w, "sliding_rate": np.full(len(m), w / 2)}
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """Starts from the model's parameters as the estimate."""
         self.model = model
         self.period = period

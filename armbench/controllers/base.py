@@ -10,7 +10,7 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 import numpy as np
 
 from armbench.controllers.gains import GainContext
-from armbench.controllers.robot_model import RobotModel
+from armbench.dynamics import DynamicsModel
 
 ENTRY_POINT_GROUP = "armbench.controllers"
 
@@ -28,7 +28,7 @@ class Controller(Protocol):
     name: ClassVar[str]
     description: ClassVar[str]
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """Starts an episode: the controller's belief about the robot and the control period, s."""
 
     def act(self, obs: Observation) -> np.ndarray:
@@ -134,37 +134,40 @@ def make_controller(
     name: str,
     robot: Any,
     gains: Mapping[str, Any] | None = None,
-    model: RobotModel | None = None,
+    model: DynamicsModel | None = None,
     period: float | None = None,
 ) -> Any:
-    """Returns controller ``name`` with the robot's default gains (updated by ``gains``), reset and ready.
+    """Returns controller ``name`` with its default gains for the robot (updated by ``gains``), reset and ready.
+
+    The default gains are designed from the model the controller is given (its belief), never from the
+    true plant: under a model-error study the gains are as wrong as the model.
 
     Args:
         name: a registered controller name.
-        robot: an ``ArmEnv`` (or a Gymnasium wrapper of one); its robot spec supplies the default gains,
-            its nominal model the controller's belief, and its control period the sampling period.
+        robot: an ``ArmEnv`` (or a Gymnasium wrapper of one); its robot spec supplies the gain design's
+            bandwidth and the robot's gain overrides, and its control period the sampling period.
         gains: overrides, e.g. ``{"kp": 100.0}`` or ``{"kd": [5.0, 1.0]}``.
-        model: the controller's model of the robot; default: the env's nominal model (exact, no payload).
+        model: the controller's model of the robot; default: the env's exact model (``env.robot_model()``).
         period: the control period, s; default: the env's.
     """
     env = getattr(robot, "unwrapped", robot)
     cls = get_controller_class(name)
     period = period if period is not None else env.control_period
-    nominal = env.robot_model()
-    defaults = dict(designed_gains(cls, env, nominal, period))
+    model = model if model is not None else env.robot_model()
+    defaults = dict(designed_gains(cls, env, model, period))
     defaults.update(env.robot.default_gains.get(name, {}))
     controller = cls(**resolve_gains(cls, env.n_joints, defaults, gains))
-    controller.reset(model if model is not None else nominal, period)
+    controller.reset(model, period)
     return controller
 
 
-def designed_gains(cls: type, env: Any, nominal: RobotModel, period: float) -> dict[str, Any]:
-    """Returns the gains a law designs for the env's robot (empty if the law has no ``design_gains``)."""
+def designed_gains(cls: type, env: Any, model: DynamicsModel, period: float) -> dict[str, Any]:
+    """Returns the gains a law designs for the env's robot from ``model`` (empty if the law has no ``design_gains``)."""
     design = getattr(cls, "design_gains", None)
     if design is None:
         return {}
     context = GainContext(
-        inertia=np.diag(nominal.mass_matrix(env.home_configuration)).copy(),
+        inertia=np.diag(model.mass_matrix(env.home_configuration)).copy(),
         bandwidth=env.robot.bandwidth,
         control_period=period,
         torque_limit=env.torque_limit,

@@ -12,15 +12,22 @@ import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext, acceleration_gains
-from armbench.controllers.robot_model import RobotModel
+from armbench.dynamics import DynamicsModel
 
 
 @register_controller("computed_torque")
 @dataclass
 class ComputedTorque:
-    """tau = M(q)(qdd_ref + Kd de + Kp e) + C(q, qd) qd + g(q).
+    """tau = M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_ref / w), u = qdd_ref + Kd de + Kp e.
 
-    With the exact model the error obeys the linear dynamics e'' + Kd e' + Kp e = 0 for every joint.
+    Everything that is a smooth function of the measured state is cancelled at that state (M, C, g and the
+    viscous friction D qd); the Coulomb friction F takes its sign from the reference velocity. The measured
+    velocity crosses zero at every reversal, where the plant's dry friction sticks and the measured sign
+    turns each small oscillation into a torque step of 2F: on the PUMA sinusoid (6 s, seed 1) the measured
+    sign gives 1.5e-3 rad RMS, the reference's 2.3e-4. With the exact model the error then obeys
+    e'' + Kd e' + Kp e = M(q)^-1 F (s_plant - tanh(qd_ref / w)), s_plant the plant's normalised dry friction,
+    which is zero wherever the joint slides in the reference's direction (|qd|, |qd_ref| outside both
+    friction zones), and the linear error dynamics hold exactly there.
 
     Attributes:
         kp: 1/s^2, shape (n,).
@@ -38,7 +45,7 @@ class ComputedTorque:
         """Returns the error dynamics (s + w)^2: kp = w^2, kd = 2 w."""
         return acceleration_gains(context)
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """Keeps the model."""
         self.model = model
         self._acceleration = np.zeros(model.n)
@@ -48,9 +55,11 @@ class ComputedTorque:
         return obs["qdd_ref"] + self.kd * (obs["qd_ref"] - obs["qd"]) + self.kp * (obs["q_ref"] - obs["q"])
 
     def act(self, obs: Observation) -> np.ndarray:
-        """Returns M(q) u + C(q, qd) qd + g(q) for the commanded acceleration u."""
+        """Returns M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_ref / w) for the commanded acceleration u."""
+        q, qd, model = obs["q"], obs["qd"], self.model
         self._acceleration = self.commanded_acceleration(obs)
-        return self.model.inverse_dynamics(obs["q"], obs["qd"], self._acceleration)
+        friction = model.friction(q, qd, sign_velocity=obs["qd_ref"])
+        return model.mass_matrix(q) @ self._acceleration + model.bias(q, qd) + friction
 
     def signals(self) -> dict[str, Any]:
         """Returns the commanded acceleration u, rad/s^2."""
@@ -78,7 +87,7 @@ class ComputedTorquePlus(ComputedTorque):
         """Returns the computed-torque gains and a filter as fast as the loop (lam = w)."""
         return {**acceleration_gains(context), "filter_rate": context.bandwidth}
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """Clears the filter states."""
         super().reset(model, period)
         self._decay = np.exp(-self.filter_rate * period)

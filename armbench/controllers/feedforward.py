@@ -1,7 +1,12 @@
 """Model-based laws of Sasaki (1997) Table 2.1 that add the reference's dynamics to a PD.
 
-Sign convention: e = q_ref - q, de = qd_ref - qd. The model terms come from the controller's RobotModel
-(exact or perturbed); C is the Christoffel form.
+Sign convention: e = q_ref - q, de = qd_ref - qd. The model terms come from the controller's dynamics model
+(exact or perturbed); C is the Christoffel form, f the joint friction (viscous plus smooth Coulomb).
+
+Each law evaluates the friction at the velocity its model terms are built on, never at the measured one: the
+measured velocity crosses zero noisily at every reversal, where f's Coulomb step would turn sensor noise into
+torque chatter. The reference velocities are smooth, and for PD+ and PD with compensation the choice keeps
+the Lyapunov argument: with a monotone f, (qd_r - qd)' (f(qd_r) - f(qd)) >= 0 adds to the dissipation.
 """
 
 from __future__ import annotations
@@ -13,7 +18,7 @@ import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.pd import PD
-from armbench.controllers.robot_model import RobotModel
+from armbench.dynamics import DynamicsModel
 from armbench.controllers.sliding_surface import sliding_reference
 
 
@@ -21,7 +26,7 @@ from armbench.controllers.sliding_surface import sliding_reference
 class _ModelBasedPD(PD):
     """A PD that keeps the controller's model and logs the model torque it adds."""
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """Keeps the model."""
         self.model = model
         self._model_torque = np.zeros(model.n)
@@ -43,7 +48,7 @@ class _ModelBasedPD(PD):
 @register_controller("feedforward")
 @dataclass
 class PrecomputedFeedforward:
-    """tau = M(q_ref) qdd_ref + C(q_ref, qd_ref) qd_ref + g(q_ref) (Table 2.1 #4): open loop, no feedback.
+    """tau = M(q_ref) qdd_ref + C(q_ref, qd_ref) qd_ref + g(q_ref) + f(qd_ref) (Table 2.1 #4): open loop.
 
     The torque depends on the reference only, so it can be computed before the run; any model error,
     disturbance or initial error goes uncorrected. It has no gains.
@@ -52,7 +57,7 @@ class PrecomputedFeedforward:
     name: ClassVar[str]
     description: ClassVar[str] = "open-loop inverse dynamics along the reference (precomputable)"
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """Keeps the model."""
         self.model = model
         self._model_torque = np.zeros(model.n)
@@ -70,7 +75,7 @@ class PrecomputedFeedforward:
 @register_controller("pd_feedforward")
 @dataclass
 class PDPrecomputedFeedforward(_ModelBasedPD):
-    """tau = Kp e + Kd de + M(q_ref) qdd_ref + C(q_ref, qd_ref) qd_ref + g(q_ref) (Table 2.1 #7)."""
+    """tau = Kp e + Kd de + M(q_ref) qdd_ref + C(q_ref, qd_ref) qd_ref + g(q_ref) + f(qd_ref) (Table 2.1 #7)."""
 
     description: ClassVar[str] = "PD plus inverse dynamics along the reference (precomputable)"
 
@@ -82,37 +87,39 @@ class PDPrecomputedFeedforward(_ModelBasedPD):
 @register_controller("pd_plus")
 @dataclass
 class PDPlus(_ModelBasedPD):
-    """tau = M(q) qdd_ref + C(q, qd) qd_ref + g(q) + Kp e + Kd de (Paden & Panja 1988; Table 2.1 #8).
+    """tau = M(q) qdd_ref + C(q, qd) qd_ref + g(q) + f(qd_ref) + Kp e + Kd de (Paden & Panja 1988; #8).
 
-    With the exact model, V = 1/2 de' M(q) de + 1/2 e' Kp e has dV/dt = -de' Kd de <= 0 (skew-symmetry of
-    dM/dt - 2C), so tracking is globally asymptotically stable.
+    With the exact model, V = 1/2 de' M(q) de + 1/2 e' Kp e has dV/dt = -de' Kd de - de' (f(qd_ref) - f(qd))
+    <= -de' Kd de (skew-symmetry of dM/dt - 2C, f monotone), so tracking is globally asymptotically stable.
     """
 
     description: ClassVar[str] = "PD+ (Paden-Panja): PD plus M qdd_ref + C(q, qd) qd_ref + g at the measured state"
 
     def model_torque(self, obs: Observation) -> np.ndarray:
-        """Returns M(q) qdd_ref + C(q, qd) qd_ref + g(q)."""
+        """Returns M(q) qdd_ref + C(q, qd) qd_ref + g(q) + f(qd_ref)."""
         q, qd = obs["q"], obs["qd"]
         return (
             self.model.mass_matrix(q) @ obs["qdd_ref"]
             + self.model.coriolis(q, qd, obs["qd_ref"])
             + self.model.gravity(q)
+            + self.model.friction(q, obs["qd_ref"])
         )
 
 
 @register_controller("pd_compensation")
 @dataclass
 class PDCompensation(_ModelBasedPD):
-    """tau = Kp e + Kd de + M(q)(qdd_ref + L de) + C(q, qd)(qd_ref + L e) + g(q), L = Kd^-1 Kp (Table 2.1 #9).
+    """tau = Kp e + Kd de + M(q) qdd_r + C(q, qd) qd_r + g(q) + f(qd_r), qd_r = qd_ref + L e, L = Kd^-1 Kp (#9).
 
-    The model terms act on the reference velocity qd_ref + L e of a sliding surface, the non-adaptive core
-    of the Slotine-Li law.
+    The model terms act on the reference velocity qd_r of a sliding surface (qdd_r = qdd_ref + L de), the
+    non-adaptive core of the Slotine-Li law.
     """
 
     description: ClassVar[str] = "PD with compensation: model terms on the sliding reference qd_ref + Kd^-1 Kp e"
 
     def model_torque(self, obs: Observation) -> np.ndarray:
-        """Returns M(q)(qdd_ref + L de) + C(q, qd)(qd_ref + L e) + g(q)."""
+        """Returns M(q) qdd_r + C(q, qd) qd_r + g(q) + f(qd_r)."""
         q, qd = obs["q"], obs["qd"]
         qd_r, qdd_r, _ = sliding_reference(obs, self.kp / self.kd)
-        return self.model.mass_matrix(q) @ qdd_r + self.model.coriolis(q, qd, qd_r) + self.model.gravity(q)
+        model = self.model
+        return model.mass_matrix(q) @ qdd_r + model.coriolis(q, qd, qd_r) + model.gravity(q) + model.friction(q, qd_r)

@@ -12,7 +12,7 @@ import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext, pd_gains
-from armbench.controllers.robot_model import RobotModel
+from armbench.dynamics import DynamicsModel
 
 
 @register_controller("pd")
@@ -38,7 +38,7 @@ class PD:
         """Returns a critically damped joint loop at the robot's bandwidth (kp = m w^2, kd = 2 m w)."""
         return pd_gains(context)
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """PD keeps no state."""
 
     def feedback(self, obs: Observation) -> np.ndarray:
@@ -88,7 +88,7 @@ class PID(PD):
         m, w = context.inertia, context.bandwidth
         return {"kp": 1.4 * m * w**2, "kd": 2.2 * m * w, "ki": 0.2 * m * w**3}
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """Clears the integral; keeps the period and the torque limits."""
         self.period = period
         self.torque_limit = model.torque_limit
@@ -120,7 +120,7 @@ class PDGravity(PD):
 
     description: ClassVar[str] = "PD plus gravity compensation g(q) from the model"
 
-    def reset(self, model: RobotModel, period: float) -> None:
+    def reset(self, model: DynamicsModel, period: float) -> None:
         """Keeps the model that supplies g."""
         self.model = model
         self._gravity = np.zeros(model.n)

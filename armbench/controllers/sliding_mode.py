@@ -9,40 +9,40 @@ import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
-from armbench.controllers.robot_model import RobotModel
+from armbench.dynamics import DynamicsModel
 from armbench.controllers.sliding_surface import sliding_reference
-
-
-def parameter_error_bound(model_error: float) -> float:
-    """Returns the relative bound on each regressor parameter implied by armbench's model_error scenario.
-
-    The scenario scales masses, centre-of-mass offsets and inertias by independent factors in
-    [1 - e, 1 + e]; a first moment m c is off by a product of two factors, so the worst relative error
-    of an estimate is 1 / (1 - e)^2 - 1 (1.04 for e = 0.3).
-    """
-    return 1.0 / (1.0 - model_error) ** 2 - 1.0
 
 
 @register_controller("sliding_mode")
 @dataclass
 class SlidingMode:
-    """tau = M_hat qdd_r + C_hat qd_r + g_hat - K sat(s / Phi).
+    """tau = Y(q, qd, qd_r, qdd_r) theta_hat - K sat(s / Phi): the model along the sliding reference, then a switch.
 
-    With e = q_ref - q: qd_r = qd_ref + L e, qdd_r = qdd_ref + L de, s = qd - qd_r. The switching gain
-    comes from a stated bound on the model error: if every true parameter lies within
-    ``parameter_error`` |theta_hat_j| of the model's, and the joint friction (not part of M, C, g) within
-    the same relative error of the model's dry level F_i and viscous coefficient B_i, the torque error is at
-    most K_i = sum_j |Y_ij| parameter_error |theta_hat_j| + (1 + parameter_error)(F_i + B_i |qd_i|) + eta_i,
-    which makes |s_i| shrink outside the layer (d/dt 1/2 s' M s <= -eta' |s|). The layer width is
+    With e = q_ref - q: qd_r = qd_ref + L e, qdd_r = qdd_ref + L de, s = qd - qd_r; Y theta_hat is the model's
+    M qdd_r + C(q, qd) qd_r + g + f(qd_r), friction included. The switching gain comes from a stated bound:
+    the model is the ``model_error`` scenario's belief of size e = ``model_error``, so every parameter's error
+    is within the model's ``parameter_error_bound(e)`` b (masses one factor, first moments two, inertias
+    about the body origin three, absolute for products of inertia). With the true parameters theta,
+
+        M ds/dt + C s = Y (theta_hat - theta) - D s - F (s_plant(qd) - tanh(qd_r / w)) - K sat(s / Phi),
+
+    s_plant the plant's normalised dry friction (MuJoCo's, |s_plant| <= 1, not a function of qd alone inside
+    its zone). The part F (tanh(qd) - tanh(qd_r)) has the sign of s and dissipates; what is left is at most
+    2 F_true <= 2 F / (1 - e) per joint (F the model's Coulomb level seen at the joint). So
+
+        K_i = sum_j |Y_ij| b_j + 2 F_i / (1 - e) + eta_i
+
+    makes |s_i| shrink outside the layer (d/dt 1/2 s' M s <= -eta' |s|). The layer width is
     Phi_i = K_i / layer_gain_i, so inside it the law is a linear damping -layer_gain s that the sampled loop
-    tolerates; s then stays within |s_i| <= Phi_i.
+    tolerates, whatever K is; s then stays within |s_i| <= Phi_i. A payload (unknown to the model) is not
+    covered by the bound.
 
     Attributes:
         sliding_rate: L, shape (n,), 1/s.
         layer_gain: K_i / Phi_i, shape (n,), N m s/rad.
         reaching_margin: eta, shape (n,), N m.
-        parameter_error: the stated relative bound on the model's parameters (1.04 covers the 30 %
-            model_error scenario, see ``parameter_error_bound``).
+        model_error: the stated size e of the model error the bounds cover (0.3: the ``model_error``
+            scenario), in [0, 1).
     """
 
     name: ClassVar[str]
@@ -51,7 +51,7 @@ class SlidingMode:
     sliding_rate: Any = 5.0
     layer_gain: Any = 10.0
     reaching_margin: Any = 0.1
-    parameter_error: float = parameter_error_bound(0.3)
+    model_error: float = 0.3
 
     @classmethod
     def design_gains(cls, context: GainContext) -> dict[str, Any]:
@@ -67,28 +67,23 @@ class SlidingMode:
             "reaching_margin": 0.01 * context.torque_limit,
         }
 
-    def reset(self, model: RobotModel, period: float) -> None:
-        """Keeps the model and its parameters (the centre of the stated uncertainty)."""
+    def reset(self, model: DynamicsModel, period: float) -> None:
+        """Keeps the model, its parameters (the centre of the stated uncertainty) and their error bounds."""
         self.model = model
         self.theta_hat = model.parameters()
-        dry, viscous = model.joint_friction()
-        self._friction_bound = (1 + self.parameter_error) * dry, (1 + self.parameter_error) * viscous
+        self.parameter_bound = model.parameter_error_bound(self.model_error)
         self._s = np.zeros(model.n)
         self._gain = np.zeros(model.n)
         self._layer = np.zeros(model.n)
 
     def act(self, obs: Observation) -> np.ndarray:
         """Returns the model torque along the sliding reference minus K sat(s / Phi)."""
-        qd = obs["qd"]
+        q, qd = obs["q"], obs["qd"]
         qd_r, qdd_r, self._s = sliding_reference(obs, self.sliding_rate)
-        regressor = self.model.regressor(obs["q"], qd, qd_r, qdd_r)
-        dry, viscous = self._friction_bound
-        self._gain = (
-            np.abs(regressor) @ (self.parameter_error * np.abs(self.theta_hat))
-            + dry
-            + viscous * np.abs(qd)
-            + self.reaching_margin
-        )
+        regressor = self.model.regressor(q, qd, qd_r, qdd_r)
+        coulomb, _ = self.model.joint_friction(q)
+        friction_shape = 2 * coulomb / (1 - self.model_error)
+        self._gain = np.abs(regressor) @ self.parameter_bound + friction_shape + self.reaching_margin
         self._layer = self._gain / self.layer_gain
         return regressor @ self.theta_hat - self._gain * np.clip(self._s / self._layer, -1.0, 1.0)
 

@@ -3,8 +3,9 @@
 Each moving body b contributes 10 parameters, expressed in its body frame about the body frame origin O:
     theta_b = (m, m c_x, m c_y, m c_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz)
 with c the centre of mass and I_O = I_com + m (|c|^2 1 - c c^T). Each degree of freedom adds its rotor
-armature. With the body's angular velocity w, angular acceleration al and the acceleration of O, a (all in
-the body frame, gravity entering as a = a_O - g), Newton-Euler gives the wrench at O:
+armature, and its viscous and Coulomb friction coefficients (``armbench.dynamics.friction``). With the
+body's angular velocity w, angular acceleration al and the acceleration of O, a (all in the body frame,
+gravity entering as a = a_O - g), Newton-Euler gives the wrench at O:
     f = m a + al x (m c) + w x (w x (m c))
     n = I_O al + w x (I_O w) + (m c) x a
 which is A(w, al, a) theta_b, and its generalized force is J_p^T R f + J_r^T R n (J_p, J_r the world-frame
@@ -17,6 +18,8 @@ import mujoco
 import numpy as np
 
 BODY_PARAMETERS = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz")
+# Per joint, after the bodies and the armatures: the viscous coefficients, then the Coulomb levels.
+FRICTION_PARAMETERS = ("viscous", "coulomb")
 
 
 # Flat indices of [v]x and of L(w) in their row-major layouts, with the component of v (or w) and the sign

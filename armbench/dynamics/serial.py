@@ -1,4 +1,4 @@
-"""RobotModel: what a model-based controller may know about the robot (M, C, g), computed by MuJoCo.
+"""RobotModel: the dynamics of a serial robot as a controller may know them (M, C, g, friction), by MuJoCo.
 
 The model owns its MjModel and MjData: the plant's model, or a perturbed copy for model-mismatch studies.
 It never reads or writes the plant's data. All vectors are in the controlled joints' order and units.
@@ -12,22 +12,28 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
-from armbench.controllers.regressor import BODY_PARAMETERS, body_parameters, body_wrench_operator
+from armbench.dynamics.friction import DEFAULT_SIGN_WIDTH, JointFriction
+from armbench.dynamics.perturbation import parameter_error_bound
+from armbench.dynamics.regressor import BODY_PARAMETERS, FRICTION_PARAMETERS, body_parameters, body_wrench_operator
 
 
 class RobotModel:
-    """Rigid-body dynamics M(q) qdd + C(q, qd) qd + g(q) = tau of a serial robot.
+    """Dynamics M(q) qdd + C(q, qd) qd + g(q) + f(qd) = tau of a serial robot.
 
-    Position-dependent quantities are cached for the last q, so a control law that asks for M, g and C·v
-    at the same configuration runs the kinematics once.
+    f is the joint friction of the model's MJCF (viscous ``damping``, Coulomb ``frictionloss`` with a
+    smooth sign, see ``armbench.dynamics.friction``). Position-dependent quantities are cached for the
+    last q, so a control law that asks for M, g and C·v at the same configuration runs the kinematics once.
 
     Args:
         model: the compiled model this belief is built from; it is copied, so later edits of the
             caller's model do not leak in.
         joints: the controlled joints, in order; for a serial robot they are all of the model's joints.
+        friction_sign_width: the smoothing width w of the Coulomb sign tanh(v / w), rad/s (m/s).
     """
 
-    def __init__(self, model: mujoco.MjModel, joints: Sequence[str]) -> None:
+    def __init__(
+        self, model: mujoco.MjModel, joints: Sequence[str], friction_sign_width: float = DEFAULT_SIGN_WIDTH
+    ) -> None:
         """Binds the joints; see the class docstring."""
         self.model = copy.deepcopy(model)
         self.joints = tuple(joints)
@@ -44,6 +50,9 @@ class RobotModel:
         self.data = mujoco.MjData(self.model)
         self._qpos_index = self.model.jnt_qposadr[ids].copy()
         self._dof_index = self.model.jnt_dofadr[ids].copy()
+        self.joint_friction_model = JointFriction(
+            self.model.dof_damping[self._dof_index], self.model.dof_frictionloss[self._dof_index], friction_sign_width
+        )
         self._cached_q: np.ndarray | None = None
         self._mass_matrix = np.zeros((self.model.nv, self.model.nv))
         self._gravity = np.zeros(self.model.nv)
@@ -67,12 +76,24 @@ class RobotModel:
                 limit[matches] = np.abs(self.model.actuator_ctrlrange[actuator]).max()
         return limit
 
-    def joint_friction(self) -> tuple[np.ndarray, np.ndarray]:
-        """Returns the modelled joint friction: dry (frictionloss, N m) and viscous (damping, N m s/rad), each (n,).
+    def joint_friction(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Returns the friction levels at the joints: Coulomb F (N m) and viscous D (N m s/rad), each (n,).
 
-        These are not part of M, C or g; robust laws use them to size their bounds.
+        Args:
+            q: joint positions, shape (n,) (a serial robot's levels do not depend on them).
         """
-        return self.model.dof_frictionloss[self._dof_index].copy(), self.model.dof_damping[self._dof_index].copy()
+        return self.joint_friction_model.coulomb.copy(), self.joint_friction_model.viscous.copy()
+
+    def friction(self, q: np.ndarray, v: np.ndarray, sign_velocity: np.ndarray | None = None) -> np.ndarray:
+        """Returns f = D v + F tanh(s / w), shape (n,), N m (N): the joint friction at velocity v.
+
+        Args:
+            q: joint positions, shape (n,) (a serial robot's friction does not depend on them).
+            v: the joint velocity the law evaluates friction at (measured, reference or sliding
+                reference: each law states its choice), shape (n,), rad/s (m/s).
+            sign_velocity: the velocity s the Coulomb sign is taken of, if not v, shape (n,).
+        """
+        return self.joint_friction_model.torque(v, sign_velocity)
 
     # -- configuration-dependent terms -----------------------------------------------------------
 
@@ -138,32 +159,45 @@ class RobotModel:
         return np.column_stack([self.coriolis(q, qd, identity[j]) for j in range(self.n)])
 
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-        """Returns M(q) qdd + C(q, qd) qd + g(q), shape (n,)."""
+        """Returns M(q) qdd + C(q, qd) qd + g(q) + f(qd), shape (n,): the torque for acceleration qdd at (q, qd)."""
         self._at(q)
-        return self._mass_matrix[np.ix_(self._dof_index, self._dof_index)] @ qdd + self._velocity_product(qd)
+        mass = self._mass_matrix[np.ix_(self._dof_index, self._dof_index)]
+        return mass @ qdd + self._velocity_product(qd) + self.friction(q, qd)
 
     # -- linear parameterization (Slotine-Li) ---------------------------------------------------
 
     def parameters(self) -> np.ndarray:
-        """Returns theta: per moving body (m, m c, I_O) in its frame (see ``regressor``), then armatures."""
+        """Returns theta: per moving body (m, m c, I_O) in its frame (see ``regressor``), then per joint the
+        armature, then the viscous coefficients D, then the Coulomb levels F."""
         inertial = body_parameters(self.model, self._bodies).ravel()
-        return np.concatenate([inertial, self.model.dof_armature[self._dof_index]])
+        return np.concatenate(
+            [inertial, self.model.dof_armature[self._dof_index], self.joint_friction_model.parameters()]
+        )
 
     def parameter_names(self) -> list[str]:
-        """Returns a name per entry of ``parameters()`` (``<body>.<parameter>``, ``<joint>.armature``)."""
+        """Returns a name per entry of ``parameters()``: ``<body>.<parameter>``, then ``<joint>.armature``,
+        ``<joint>.viscous`` and ``<joint>.coulomb``."""
         names = [
             f"{mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, body)}.{parameter}"
             for body in self._bodies
             for parameter in BODY_PARAMETERS
         ]
-        return names + [f"{joint}.armature" for joint in self.joints]
+        names += [f"{joint}.armature" for joint in self.joints]
+        return names + [f"{joint}.{kind}" for kind in FRICTION_PARAMETERS for joint in self.joints]
+
+    def parameter_error_bound(self, relative_error: float) -> np.ndarray:
+        """Returns b, shape (p,): |theta_true - theta| <= b entry by entry when this model is the
+        ``model_error`` perturbation of the true robot with size ``relative_error`` (absolute, parameter units).
+        """
+        return parameter_error_bound(self.model, self._bodies, self._dof_index, relative_error)
 
     def regressor(self, q: np.ndarray, qd: np.ndarray, qd_r: np.ndarray, qdd_r: np.ndarray) -> np.ndarray:
-        """Returns Y with Y(q, qd, qd_r, qdd_r) theta = M(q) qdd_r + C(q, qd) qd_r + g(q), shape (n, p).
+        """Returns Y with Y(q, qd, qd_r, qdd_r) theta = M(q) qdd_r + C(q, qd) qd_r + g(q) + f(qd_r), shape (n, p).
 
         C is the Christoffel form, obtained like ``coriolis`` by polarization of the velocity-product
         regressor: Y = Y_rne(q, 0, qdd_r) + [Y_rne(q, qd + qd_r, 0) - Y_rne(q, qd - qd_r, 0)] / 4. All three
         are linear in the per-body wrench operators, so those are combined before the single projection.
+        The friction columns are evaluated at qd_r, so Y(q, qd, qd, qdd) theta is ``inverse_dynamics``.
 
         Args:
             q: joint positions, shape (n,), rad (m for prismatic joints).
@@ -193,7 +227,8 @@ class RobotModel:
         per_body = self._jac_p_body.transpose(0, 2, 1) @ a_f + self._jac_r_body.transpose(0, 2, 1) @ a_n
         inertial = per_body.transpose(1, 0, 2).reshape(self.model.nv, -1)
         armature = np.diag(qdd)[:, self._dof_index]
-        return np.concatenate([inertial, armature], axis=1)[self._dof_index]
+        rigid_body = np.concatenate([inertial, armature], axis=1)[self._dof_index]
+        return np.concatenate([rigid_body, self.joint_friction_model.regressor(qd_r)], axis=1)
 
     def _ensure_jacobians(self) -> None:
         """Fills the body-origin Jacobians (world and body frame) and rotations at the cached q."""
@@ -216,38 +251,3 @@ class RobotModel:
                 self.model, self.data, self._jac_dot_p[row], self._jac_dot_r[row], self.data.xpos[body], body
             )
         return self._jac_dot_p @ qvel, self._jac_dot_r @ qvel
-
-    # -- mismatch studies ------------------------------------------------------------------------
-
-    @classmethod
-    def perturbed(
-        cls, model: mujoco.MjModel, joints: Sequence[str], relative_error: float, rng: np.random.Generator
-    ) -> RobotModel:
-        """Returns a model whose inertial parameters are wrong by up to ``relative_error``.
-
-        The wrong parameters are those of ``perturbed_model(model, relative_error, rng)``.
-        """
-        return cls(perturbed_model(model, relative_error, rng), joints)
-
-
-def perturbed_model(model: mujoco.MjModel, relative_error: float, rng: np.random.Generator) -> mujoco.MjModel:
-    """Returns a copy of ``model`` whose inertial parameters are wrong by up to ``relative_error``.
-
-    Every moving body's mass, principal inertias (one common factor, so the inertia stays physical)
-    and centre-of-mass offset, and every joint's armature, are multiplied by independent factors
-    1 + U(-e, e) drawn from ``rng``. The kinematics (body frames, sites, joints) are untouched.
-
-    Raises:
-        ValueError: if ``relative_error`` is not in [0, 1).
-    """
-    if not 0 <= relative_error < 1:
-        raise ValueError(f"relative_error must be in [0, 1), got {relative_error}")
-    wrong = copy.deepcopy(model)
-    e = relative_error
-    moving = np.arange(1, wrong.nbody)
-    wrong.body_mass[moving] *= 1 + rng.uniform(-e, e, size=moving.size)
-    wrong.body_inertia[moving] *= (1 + rng.uniform(-e, e, size=moving.size))[:, None]
-    wrong.body_ipos[moving] *= (1 + rng.uniform(-e, e, size=moving.size))[:, None]
-    wrong.dof_armature[:] *= 1 + rng.uniform(-e, e, size=wrong.nv)
-    mujoco.mj_setConst(wrong, mujoco.MjData(wrong))
-    return wrong

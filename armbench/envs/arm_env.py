@@ -12,9 +12,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.envs.mujoco import MujocoEnv
 
-from armbench.controllers.closed_chain_model import ClosedChainRobotModel, robot_model_for
-from armbench.controllers.loop_closures import LoopClosures
-from armbench.controllers.robot_model import RobotModel
+from armbench.dynamics import DynamicsModel, LoopClosures, close_loops, robot_model_for
 from armbench.envs.plant import build_plant_spec
 from armbench.envs.robot_spec import RobotSpec
 from armbench.envs.robots import get_robot
@@ -213,7 +211,6 @@ class ArmEnv(MujocoEnv):
         self.joint_speed_limit = None if limits is None else np.asarray(limits, dtype=float)
         self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
         self._closures = LoopClosures(model) if model.neq else None
-        self._closure_solver: ClosedChainRobotModel | None = None
 
     def _home_configuration(self) -> np.ndarray:
         """Returns the controlled joints' positions in the home keyframe, shape (n,)."""
@@ -229,18 +226,12 @@ class ArmEnv(MujocoEnv):
         if self.initial_noise:
             start = start + self.np_random.uniform(-self.initial_noise, self.initial_noise, size=start.shape)
         if self._closures is not None and not np.array_equal(start, qpos[self.qpos_index]):
-            qpos = self._closed_chain().full_configuration(start)  # the passive joints that close the loops
+            qpos = close_loops(self.model, self.joint_names, start, qpos)  # the passive joints, home's mode
         qpos[self.qpos_index] = start
         self.set_state(qpos, np.zeros(self.model.nv))
         self._step_index = 0
         self._clipped_total = 0
         return self._get_obs()
-
-    def _closed_chain(self) -> ClosedChainRobotModel:
-        """Returns the plant's closure solver (built on first use, warm-started at home)."""
-        if self._closure_solver is None:
-            self._closure_solver = ClosedChainRobotModel(self.model, self.joint_names)
-        return self._closure_solver
 
     def _get_reset_info(self) -> dict[str, Any]:
         """Returns the info of the start state."""
@@ -346,10 +337,10 @@ class ArmEnv(MujocoEnv):
         """Returns the controlled joints at the home keyframe, shape (n,)."""
         return self._home_configuration()
 
-    def robot_model(self) -> RobotModel | ClosedChainRobotModel:
+    def robot_model(self) -> DynamicsModel:
         """Returns the exact model of the robot a controller may use (the nominal plant, no scenario).
 
-        For a closed chain, its dynamics are reduced to the actuated joints.
+        It has the plant's joint friction; for a closed chain, its dynamics are reduced to the actuated joints.
         """
         return robot_model_for(self.nominal_model, self.joint_names)
 

@@ -40,7 +40,6 @@ import mujoco
 import numpy as np
 from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
 
-from armbench import __version__
 from armbench.record import foxglove, schemas
 from armbench.record.jsonenc import FlatEncoder, dumps
 from armbench.record.packing import SignalPacker, as_vector
@@ -82,6 +81,7 @@ class Recorder:
         chunk_size: uncompressed bytes per MCAP chunk; also the most a hard kill can lose.
         attachments: further files to attach, name -> (media type, bytes) (e.g. the exact binary
             models that ``replay --verify`` re-simulates).
+        library: the writing program and its version, stored in the MCAP header with the mcap library's.
 
     Raises:
         ValueError: for a negative tf_period or a non-positive chunk_size.
@@ -99,6 +99,7 @@ class Recorder:
         tf_period: float = 1 / 60,
         chunk_size: int = 256 * 1024,
         attachments: Mapping[str, tuple[str, bytes]] = _EMPTY,
+        library: str = "armbench",
     ):
         """Checks the arguments, creates the file and writes the header, run metadata, model, config and attachments."""
         if not tf_period >= 0:
@@ -116,13 +117,12 @@ class Recorder:
         # behind data.qpos, and the recorder must not run kinematics on the plant's data.
         self._kin = mujoco.MjData(model)
         self._last_qpos = np.zeros(model.nq)
-        self._last_mocap = (np.zeros((model.nmocap, 3)), np.zeros((model.nmocap, 4)))
         self._steps = 0
         self._closed = False
 
         self._file = open(self.path, "wb")  # closed by close()
         self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
-        self._write_run_records(run_metadata, model_xml.encode(), config_bytes, attachments)
+        self._write_run_records(library, run_metadata, model_xml.encode(), config_bytes, attachments)
         self._state_ch = self._channel(schemas.TOPIC_STATE, schemas.joint_state_schema())
         self._ref_ch = self._channel(schemas.TOPIC_REFERENCE, schemas.reference_schema())
         self._tf_ch = self._channel(schemas.TOPIC_TF, schemas.frame_transforms_schema())
@@ -136,10 +136,10 @@ class Recorder:
         self._last_t_ns = 0
         self._last_tf_ns: int | None = None
 
-    def _write_run_records(self, run_metadata: dict[str, str], model_xml: bytes,
+    def _write_run_records(self, library: str, run_metadata: dict[str, str], model_xml: bytes,
                            config: bytes, attachments: Mapping[str, tuple[str, bytes]]) -> None:
         """Writes the header, the run metadata and the attachments, and flushes them to disk."""
-        self._writer.start(profile="", library=f"armbench {__version__}; {LIBRARY_IDENTIFIER}")
+        self._writer.start(profile="", library=f"{library}; {LIBRARY_IDENTIFIER}")
         self._writer.add_metadata(METADATA_RUN, run_metadata)
         created = time.time_ns()
         self._writer.add_attachment(created, 0, ATTACHMENT_MODEL, "application/xml", model_xml)
@@ -190,7 +190,9 @@ class Recorder:
 
     def log_step(
         self,
-        data: mujoco.MjData,
+        t: float,
+        qpos: np.ndarray,
+        qvel: np.ndarray,
         *,
         q: np.ndarray,
         qd: np.ndarray,
@@ -201,13 +203,15 @@ class Recorder:
         signals: Mapping[str, float | np.ndarray] = _EMPTY,
         plant: Mapping[str, float | np.ndarray] = _EMPTY,
     ) -> None:
-        """Logs one control step at t = data.time; qpos, qvel and body poses are read from data.
+        """Logs one control step: the plant's state at simulation time t and what was applied from t on.
 
-        The body poses of ``/tf`` are computed from data.qpos (and the mocap poses), so they
-        belong to time t even right after ``mj_step``, which leaves data.xpos one step behind.
+        The body poses of ``/tf`` are computed from qpos by the recorder's own kinematics (mocap bodies,
+        if any, at their model pose), so they belong to time t whatever the plant's data holds.
 
         Args:
-            data: the plant's data after the step.
+            t: simulation time of the sample, s.
+            qpos: the plant's full generalized positions at t, shape (nq,).
+            qvel: the plant's full generalized velocities at t, shape (nv,).
             q: positions of the controlled joints (the plant's true values), shape (n,), rad (m for prismatic
                 joints).
             qd: velocities of the controlled joints (true values), shape (n,), rad/s (m/s).
@@ -224,7 +228,7 @@ class Recorder:
         """
         if self._closed:
             raise RuntimeError(f"Recorder for {self.path} is closed")
-        t = float(data.time)
+        t = float(t)
         t_ns = _ns(t)
         vectors = {"q": q, "qd": qd, "tau": tau, "q_ref": q_ref, "qd_ref": qd_ref,
                    "qdd_ref": qdd_ref}
@@ -235,8 +239,8 @@ class Recorder:
         state += as_vector("q", q, n["q"])
         state += as_vector("qd", qd, n["qd"])
         state += as_vector("tau", tau, n["tau"])
-        state += data.qpos.tolist()
-        state += data.qvel.tolist()
+        state += np.asarray(qpos, dtype=float).tolist()
+        state += np.asarray(qvel, dtype=float).tolist()
         ref = [t]
         ref += as_vector("q_ref", q_ref, n["q_ref"])
         ref += as_vector("qd_ref", qd_ref, n["qd_ref"])
@@ -249,26 +253,21 @@ class Recorder:
         add(self._ctrl_ch, t_ns, ctrl, t_ns)
         add(self._plant_ch, t_ns, plant_msg, t_ns)
         if t_ns >= self._next_tf_ns:
-            self._write_tf(data.qpos, data.mocap_pos, data.mocap_quat, t_ns)
+            self._write_tf(qpos, t_ns)
             self._next_tf_ns += self._tf_period_ns
             if self._next_tf_ns <= t_ns:  # a jump in time: don't catch up with a burst
                 self._next_tf_ns = t_ns + self._tf_period_ns
         else:  # kept for the last step's /tf, written at close
-            np.copyto(self._last_qpos, data.qpos)
-            np.copyto(self._last_mocap[0], data.mocap_pos)
-            np.copyto(self._last_mocap[1], data.mocap_quat)
+            np.copyto(self._last_qpos, qpos)
         self._last_t_ns = t_ns
         self._steps += 1
         # A chunk is written when full; flush it to the OS at once so a kill loses at most
         # the chunk in progress (a no-op costing well under a microsecond otherwise).
         self._file.flush()
 
-    def _write_tf(self, qpos: np.ndarray, mocap_pos: np.ndarray, mocap_quat: np.ndarray,
-                  t_ns: int) -> None:
+    def _write_tf(self, qpos: np.ndarray, t_ns: int) -> None:
         kin = self._kin
         kin.qpos[:] = qpos
-        kin.mocap_pos[:] = mocap_pos
-        kin.mocap_quat[:] = mocap_quat
         mujoco.mj_kinematics(self._model, kin)
         # Non-finite poses (a diverged run) are not drawn: Foxglove's schema has no NaN.
         # The NaNs are in /armbench/state.
@@ -308,7 +307,7 @@ class Recorder:
         self._closed = True
         try:
             if self._steps and self._last_tf_ns != self._last_t_ns:
-                self._write_tf(self._last_qpos, *self._last_mocap, self._last_t_ns)
+                self._write_tf(self._last_qpos, self._last_t_ns)
             self._writer.add_metadata(METADATA_OUTCOME, outcome)
             self._writer.finish()
         finally:

@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from armbench.controllers import RobotModel
+from armbench.dynamics import RobotModel
 from armbench.envs.plant import build_plant_spec
 from armbench.envs.robots import get_robot
 from armbench.envs.scenarios import Scenario

@@ -9,7 +9,7 @@ import pytest
 from armbench.benchmarks.episode import RunConfig, run_episode
 from armbench.controllers import base
 from armbench.record import read_log
-from armbench.record.replay import verify
+from armbench.benchmarks.replay import verify
 
 
 def test_logged_arrays_equal_the_episode_history(tmp_path):

@@ -6,7 +6,7 @@ import pytest
 from closed_loop import run_closed_loop
 
 from armbench.benchmarks.episode import RunConfig, run_episode
-from armbench.controllers import RobotModel
+from armbench.dynamics import RobotModel
 from armbench.envs import ArmEnv
 
 # Plants whose dynamics the controller's model describes exactly: the 2R has no friction; the PUMA's

@@ -7,10 +7,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from armbench.controllers import RobotModel
-from armbench.controllers.closed_chain_model import (
+from armbench.dynamics import RobotModel
+from armbench.dynamics import (
     ClosedChainRobotModel,
     LoopClosureError,
+    perturbed_model,
     perturbed_robot_model_for,
     robot_model_for,
 )
@@ -310,7 +311,7 @@ def test_regressor_times_parameters_is_the_reduced_dynamics(variant):
     """
     model, joints, home, _ = load_variant(variant)
     robot = ClosedChainRobotModel(model, joints)
-    wrong = ClosedChainRobotModel.perturbed(model, joints, 0.3, np.random.default_rng(8))
+    wrong = ClosedChainRobotModel(perturbed_model(model, 0.3, np.random.default_rng(8)), joints)
     theta = robot.parameters()
     assert len(theta) == len(robot.parameter_names())
     assert not np.allclose(wrong.parameters(), theta)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from mujoco_reference import inverse_dynamics
 
-from armbench.controllers import RobotModel
+from armbench.dynamics import RobotModel, perturbed_model
 
 # A 3-joint spatial chain (hinge, slide, hinge) with tilted axes, rotated frames, off-diagonal inertias,
 # armature and gravity off the z axis: every term of the regressor is exercised.
@@ -61,7 +61,7 @@ def test_regressor_with_reference_velocity_uses_the_christoffel_coriolis(chain):
 def test_regressor_depends_on_kinematics_only(chain):
     """A model with wrong inertial parameters has the same Y: Y_wrong theta_true is the true dynamics."""
     robot = RobotModel(chain, JOINTS)
-    wrong = RobotModel.perturbed(chain, JOINTS, 0.3, np.random.default_rng(2))
+    wrong = RobotModel(perturbed_model(chain, 0.3, np.random.default_rng(2)), JOINTS)
     assert not np.allclose(wrong.parameters(), robot.parameters())
     theta = robot.parameters()
     for q, qd, qd_r, qdd_r in np.random.default_rng(3).normal(0, 2, size=(10, 4, 3)):

@@ -5,7 +5,7 @@ import pytest
 
 from armbench.benchmarks.episode import RunConfig, run_episode
 from armbench.controllers import controller_names
-from armbench.controllers.closed_chain_model import ClosedChainRobotModel
+from armbench.dynamics import ClosedChainRobotModel
 from armbench.envs import ArmEnv
 from armbench.envs.kinematics import parallel_3rrr
 from armbench.record import read_log

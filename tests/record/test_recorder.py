@@ -182,12 +182,12 @@ def test_signal_keys_and_vector_lengths_are_fixed_by_the_first_step(tmp_path, mo
     data = mujoco.MjData(model)
     z = np.zeros(3)
     with Recorder(tmp_path / "run.mcap", model, model_xml="", config={}, metadata={}) as rec:
-        rec.log_step(data, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z, signals={"e": 1.0})
+        rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z, signals={"e": 1.0})
         with pytest.raises(ValueError, match=r"missing \['e'\], unexpected \['f'\]"):
-            rec.log_step(data, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z,
+            rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z,
                          signals={"f": 1.0})
         with pytest.raises(ValueError, match=r"q_ref must have shape \(3,\), got shape \(2,\)"):
-            rec.log_step(data, q=z, qd=z, tau=z, q_ref=z[:2], qd_ref=z, qdd_ref=z,
+            rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z[:2], qd_ref=z, qdd_ref=z,
                          signals={"e": 1.0})
 
 
@@ -210,7 +210,7 @@ def test_non_finite_body_poses_are_not_drawn(tmp_path, model):
         for k in range(3):
             data.time = 0.001 * k
             data.qpos[1] = math.nan if k == 1 else 0.1 * k
-            rec.log_step(data, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z)
+            rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z)
     log = read_log(tmp_path / "run.mcap")
     np.testing.assert_allclose(log.topics["/tf"]["t"], [0, 0.002])
     assert np.isnan(log.topics["/armbench/state"]["qpos"][1, 1])  # the NaN is kept there

@@ -1,0 +1,49 @@
+"""Models of the robots (not control laws): rigid-body dynamics, friction, closed chains, regressor, wrong models.
+
+This layer imports no other armbench package: the plant (``armbench.envs``) and the laws
+(``armbench.controllers``) both build on it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import mujoco
+import numpy as np
+
+from armbench.dynamics.closed_chain import ClosedChainRobotModel
+from armbench.dynamics.closure import LoopClosureError, close_loops
+from armbench.dynamics.friction import DEFAULT_SIGN_WIDTH, JointFriction, smooth_sign
+from armbench.dynamics.loop_closures import LoopClosures
+from armbench.dynamics.perturbation import parameter_error_bound, perturbed_model
+from armbench.dynamics.protocol import DynamicsModel
+from armbench.dynamics.serial import RobotModel
+
+
+def robot_model_for(model: mujoco.MjModel, joints: Sequence[str]) -> RobotModel | ClosedChainRobotModel:
+    """Returns the exact model of a compiled robot: a RobotModel without equalities, else a ClosedChainRobotModel."""
+    return ClosedChainRobotModel(model, joints) if model.neq > 0 else RobotModel(model, joints)
+
+
+def perturbed_robot_model_for(
+    model: mujoco.MjModel, joints: Sequence[str], relative_error: float, rng: np.random.Generator
+) -> RobotModel | ClosedChainRobotModel:
+    """Returns ``robot_model_for`` of ``perturbed_model(model, relative_error, rng)`` (the kinematics are exact)."""
+    return robot_model_for(perturbed_model(model, relative_error, rng), joints)
+
+
+__all__ = [
+    "DEFAULT_SIGN_WIDTH",
+    "ClosedChainRobotModel",
+    "DynamicsModel",
+    "JointFriction",
+    "LoopClosureError",
+    "LoopClosures",
+    "RobotModel",
+    "close_loops",
+    "parameter_error_bound",
+    "perturbed_model",
+    "perturbed_robot_model_for",
+    "robot_model_for",
+    "smooth_sign",
+]
