@@ -17,3 +17,11 @@ def inverse_dynamics(model: mujoco.MjModel, q: np.ndarray, qd: np.ndarray, qdd: 
     torque = np.zeros(model.nv)
     mujoco.mj_rne(model, data, 1, torque)
     return torque + model.dof_armature * qdd
+
+
+def joint_friction(model: mujoco.MjModel, qd: np.ndarray, sign_width: float) -> np.ndarray:
+    """Returns D qd + F tanh(qd / w) with MuJoCo's per-dof damping D and frictionloss F, N m.
+
+    The smooth Coulomb sign of armbench's model friction, written out here from the MJCF numbers.
+    """
+    return model.dof_damping * qd + model.dof_frictionloss * np.tanh(qd / sign_width)

@@ -6,7 +6,6 @@ import dataclasses
 import hashlib
 import json
 import platform
-import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,9 +16,9 @@ import mujoco
 import numpy as np
 
 import armbench
+from armbench.benchmarks.loop import ClosedLoop, History
 from armbench.benchmarks.metrics import episode_metrics
 from armbench.controllers import make_controller
-from armbench.controllers.base import Observation
 from armbench.dynamics import DynamicsModel, perturbed_robot_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
@@ -87,36 +86,6 @@ def _to_json(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     raise TypeError(f"cannot store {value!r} in a run configuration")
-
-
-@dataclass
-class History:
-    """The sampled episode, one row per control instant (before the step); see ``metrics``."""
-
-    t: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    q_ref: np.ndarray
-    qd_ref: np.ndarray
-    qdd_ref: np.ndarray
-    tau: np.ndarray
-    qpos: np.ndarray
-    qvel: np.ndarray
-    act_time: np.ndarray
-    loop_closure_error: np.ndarray  # m, NaN for serial robots
-
-    @classmethod
-    def empty(cls, n_steps: int, n: int, nq: int, nv: int) -> History:
-        """Returns a history with room for n_steps samples."""
-        joint = lambda: np.zeros((n_steps, n))  # noqa: E731
-        return cls(
-            np.zeros(n_steps), joint(), joint(), joint(), joint(), joint(), joint(),
-            np.zeros((n_steps, nq)), np.zeros((n_steps, nv)), np.zeros(n_steps), np.full(n_steps, np.nan),
-        )  # fmt: skip
-
-    def truncated(self, n: int) -> History:
-        """Returns the first n samples."""
-        return History(**{f.name: getattr(self, f.name)[:n] for f in dataclasses.fields(self)})
 
 
 @dataclass
@@ -189,78 +158,31 @@ def run_episode(
     env = make_env(config, plant_model)
     model = controller_model if controller_model is not None else controller_model_for(env, config)
     controller = make_controller(config.controller, env, config.gains, model=model)
-    obs, info = env.reset(seed=config.seed)
-    data = env.data
-    history = History.empty(env.n_steps, env.n_joints, env.model.nq, env.model.nv)
     recorder = _open_recorder(log_path, env, config, controller, model) if log_path else None
-    diverged, reason, steps = False, "", 0
-    noisy = bool(env.scenario.position_noise or env.scenario.velocity_noise)  # then log what the controller saw
+    loop = ClosedLoop(env, controller, recorder)
     try:
-        for k in range(env.n_steps):
-            start = time.perf_counter()
-            tau = np.asarray(controller.act(obs), dtype=float)
-            history.act_time[k] = time.perf_counter() - start
-            if tau.shape != (env.n_joints,) or not np.isfinite(tau).all():
-                diverged, reason = True, f"controller returned {tau.tolist()} at t = {data.time:.6g} s"
-                break
-            applied = env.clip_action(tau)
-            q, qd = env.true_state()
-            history.t[k] = data.time
-            history.q[k], history.qd[k], history.tau[k] = q, qd, applied
-            history.q_ref[k], history.qd_ref[k], history.qdd_ref[k] = obs["q_ref"], obs["qd_ref"], obs["qdd_ref"]
-            history.qpos[k], history.qvel[k] = data.qpos, data.qvel
-            history.loop_closure_error[k] = info.get("loop_closure_error", np.nan)
-            if recorder is not None:
-                recorder.log_step(
-                    data.time, data.qpos, data.qvel, q=q, qd=qd, tau=applied, q_ref=obs["q_ref"], qd_ref=obs["qd_ref"],
-                    qdd_ref=obs["qdd_ref"], signals={"act_time": history.act_time[k], **controller.signals()},
-                    plant=_plant_signals(info, applied, tau, obs if noisy else None),
-                )  # fmt: skip
-            steps = k + 1
-            obs, _, terminated, _, info = env.step(tau)
-            if terminated:
-                diverged, reason = True, f"simulation diverged at t = {data.time:.6g} s"
-                break
+        history = loop.run(seed=config.seed)
     except BaseException as error:
         if recorder is not None:
             recorder.close(status="interrupted", error=f"{type(error).__name__}: {error}")
         raise
-    history = history.truncated(steps)
     metrics = episode_metrics(
         history.t, history.q, history.qd, history.q_ref, history.tau,
         env.torque_limit, history.act_time, env.control_period, env.joint_speed_limit,
         history.loop_closure_error,
     )  # fmt: skip
+    summary = {"metrics": metrics, "diverged": loop.diverged, "reason": loop.reason, "steps": loop.steps}
     if recorder is not None:
-        recorder.close(summary={"metrics": metrics, "diverged": diverged, "reason": reason, "steps": steps})
+        recorder.close(summary=summary)
     env.close()
-    return EpisodeResult(config, metrics, diverged, reason, steps, history, env.joint_units)
-
-
-def _plant_signals(
-    info: dict[str, Any], applied: np.ndarray, commanded: np.ndarray, measured: Observation | None
-) -> dict[str, Any]:
-    """Returns the per-step plant quantities logged on /armbench/plant.
-
-    They come from the env's info, plus, when the scenario adds sensor noise, the readings the controller saw
-    (``q_measured``, ``qd_measured``; the state topic holds the true values).
-    """
-    signals = {"end_effector_position": info["end_effector_position"],
-               "clipped": float(np.count_nonzero(applied != commanded))}  # fmt: skip
-    if measured is not None:
-        signals["q_measured"], signals["qd_measured"] = measured["q"], measured["qd"]
-    for key in _LOGGED_INFO:
-        if key in info:
-            signals[key] = np.asarray(info[key], dtype=float)
-    return signals
-
-
-# Robot-specific info entries worth logging when present (joint speed limits, closed chains).
-_LOGGED_INFO = ("speed_limit_exceeded", "platform_pose", "loop_closure_error")
+    return EpisodeResult(config, metrics, loop.diverged, loop.reason, loop.steps, history, env.joint_units)
 
 
 def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, model: DynamicsModel):
-    """Returns a Recorder for the episode, with the models and the configuration attached."""
+    """Returns a Recorder for the episode, with the plant, the controller's model and the configuration attached.
+
+    The controller's model is attached as an MJB when it is built from an MjModel (``model.model``).
+    """
     from armbench.record import Recorder
 
     gains = {key: _to_json(value) if isinstance(value, np.ndarray) else value
@@ -282,14 +204,16 @@ def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, mo
         "camera": env.robot.camera,
     }
     binary = "application/x-mujoco-mjb"
+    attachments = {"model.mjb": (binary, model_to_bytes(env.model))}
+    belief = getattr(model, "model", None)
+    if isinstance(belief, mujoco.MjModel):
+        attachments["controller_model.mjb"] = (binary, model_to_bytes(belief))
     return Recorder(
         log_path,
         env.model,
         model_xml=env.plant_xml,
         config=config.to_dict(),
         metadata=metadata,
-        attachments={
-            "model.mjb": (binary, model_to_bytes(env.model)),
-            "controller_model.mjb": (binary, model_to_bytes(model.model)),
-        },
+        attachments=attachments,
+        library=f"armbench {armbench.__version__}",
     )

@@ -10,7 +10,9 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from armbench.benchmarks.episode import RunConfig, run_episode
 from armbench.benchmarks.metrics import METRIC_UNITS, episode_metrics
+from armbench.dynamics import robot_model_for
 from armbench.envs.plant import model_from_bytes
 from armbench.record.errors import LogReadError
 from armbench.record.reader import RunLog
@@ -179,16 +181,17 @@ class Verification:
 
 
 def verify(log: RunLog) -> Verification:
-    """Re-simulates the run from the attached models and configuration and compares it with the log."""
-    from armbench.benchmarks.episode import RunConfig, run_episode
-    from armbench.dynamics import robot_model_for
+    """Re-simulates the run from the attached models and configuration and compares it with the log.
 
+    The plant is the attached one; the controller's model is the attached one when the log has it, else it is
+    rebuilt from the configuration as the run built it.
+    """
     state = _require(log, STATE)
     config = RunConfig.from_dict(log.config)
-    if "controller_model.mjb" not in log.attachments:
-        raise LogReadError(f"{log.path}: no controller model attached; cannot re-simulate")
-    joints = settings(log).get("joints") or []
-    controller_model = robot_model_for(model_from_bytes(log.attachments["controller_model.mjb"]), joints)
+    controller_model = None
+    if "controller_model.mjb" in log.attachments:
+        joints = settings(log).get("joints") or []
+        controller_model = robot_model_for(model_from_bytes(log.attachments["controller_model.mjb"]), joints)
     result = run_episode(config, plant_model=plant_model(log), controller_model=controller_model)
     history = result.history
     n = min(len(state["t"]), result.steps)

@@ -9,8 +9,8 @@ import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
-from armbench.dynamics import DynamicsModel
 from armbench.controllers.sliding_surface import sliding_reference
+from armbench.dynamics import DynamicsModel
 
 # Floors of the adaptation-gain scale per parameter kind (kg, kg m, kg m^2, kg m^2, N m s/rad, N m): a
 # parameter whose initial estimate is zero (a product of inertia, a frictionless joint) still adapts at a

@@ -18,8 +18,8 @@ import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.pd import PD
-from armbench.dynamics import DynamicsModel
 from armbench.controllers.sliding_surface import sliding_reference
+from armbench.dynamics import DynamicsModel
 
 
 @dataclass

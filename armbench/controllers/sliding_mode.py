@@ -9,8 +9,8 @@ import numpy as np
 
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
-from armbench.dynamics import DynamicsModel
 from armbench.controllers.sliding_surface import sliding_reference
+from armbench.dynamics import DynamicsModel
 
 
 @register_controller("sliding_mode")

@@ -167,16 +167,21 @@ class RobotModel:
     # -- linear parameterization (Slotine-Li) ---------------------------------------------------
 
     def parameters(self) -> np.ndarray:
-        """Returns theta: per moving body (m, m c, I_O) in its frame (see ``regressor``), then per joint the
-        armature, then the viscous coefficients D, then the Coulomb levels F."""
+        """Returns theta: per moving body (m, m c, I_O) in its frame, then per joint armature, D, F.
+
+        The body parameters are those of ``armbench.dynamics.regressor``; then come every joint's armature, its
+        viscous coefficient D and its Coulomb level F (``armbench.dynamics.friction``).
+        """
         inertial = body_parameters(self.model, self._bodies).ravel()
         return np.concatenate(
             [inertial, self.model.dof_armature[self._dof_index], self.joint_friction_model.parameters()]
         )
 
     def parameter_names(self) -> list[str]:
-        """Returns a name per entry of ``parameters()``: ``<body>.<parameter>``, then ``<joint>.armature``,
-        ``<joint>.viscous`` and ``<joint>.coulomb``."""
+        """Returns a name per entry of ``parameters()``.
+
+        The names are ``<body>.<parameter>``, then ``<joint>.armature``, ``<joint>.viscous`` and ``<joint>.coulomb``.
+        """
         names = [
             f"{mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, body)}.{parameter}"
             for body in self._bodies
@@ -186,8 +191,10 @@ class RobotModel:
         return names + [f"{joint}.{kind}" for kind in FRICTION_PARAMETERS for joint in self.joints]
 
     def parameter_error_bound(self, relative_error: float) -> np.ndarray:
-        """Returns b, shape (p,): |theta_true - theta| <= b entry by entry when this model is the
-        ``model_error`` perturbation of the true robot with size ``relative_error`` (absolute, parameter units).
+        """Returns b, shape (p,), with |theta_true - theta| <= b entry by entry (absolute, parameter units).
+
+        The bound holds when this model is the ``model_error`` perturbation of the true robot with size
+        ``relative_error`` (``armbench.dynamics.perturbation.parameter_error_bound``).
         """
         return parameter_error_bound(self.model, self._bodies, self._dof_index, relative_error)
 

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from armbench.benchmarks.episode import RunConfig, run_episode
+from armbench.benchmarks.replay import verify
 from armbench.controllers import base
 from armbench.record import read_log
-from armbench.benchmarks.replay import verify
 
 
 def test_logged_arrays_equal_the_episode_history(tmp_path):

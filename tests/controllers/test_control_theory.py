@@ -1,135 +1,188 @@
-"""The laws against control theory: error dynamics, Lyapunov functions, adaptation, sliding, mismatch."""
+"""The laws against control theory, on the plants as they are (the PUMA's joint friction included).
+
+Every closed loop here is `armbench.benchmarks.loop.ClosedLoop`, the loop users run.
+"""
 
 import mujoco
 import numpy as np
 import pytest
-from closed_loop import run_closed_loop
 
 from armbench.benchmarks.episode import RunConfig, run_episode
-from armbench.dynamics import RobotModel
+from armbench.benchmarks.loop import ClosedLoop
+from armbench.controllers import make_controller
+from armbench.dynamics import RobotModel, perturbed_model, smooth_sign
 from armbench.envs import ArmEnv
 
-# Plants whose dynamics the controller's model describes exactly: the 2R has no friction; the PUMA's
-# friction is not part of M, C, g, so it is removed.
-EXACT_PLANTS = [("planar_2r", "nominal"), ("puma560", "friction_off")]
+# The 2R has no friction; the PUMA has the consensus viscous and Coulomb friction, which the model knows.
+ROBOTS = ["planar_2r", "puma560"]
+# Beyond this joint speed (rad/s) MuJoCo's soft dry friction is saturated at F on the PUMA (its zone reaches
+# 0.08 rad/s at the waist) and the model's tanh(v / 0.003) equals the sign to 1e-12.
+SLIDING_SPEED = 0.15
+
+
+def run_law(robot, controller, task, *, model=None, gains=None, seed=0, **env_kwargs):
+    """Returns (env, controller, history) of a closed-loop episode of `controller` on the plant."""
+    env = ArmEnv(robot, task=task, **env_kwargs)
+    law = make_controller(controller, env, gains, model=model)
+    loop = ClosedLoop(env, law)
+    history = loop.run(seed=seed)
+    assert not loop.diverged, loop.reason
+    return env, law, history
 
 
 def wrong_model(robot, error=0.3, seed=0):
-    """Returns the robot's model with every inertial parameter off by up to `error`."""
+    """Returns the robot's model with every parameter off by up to `error` (the model_error perturbation)."""
     env = ArmEnv(robot)
-    return RobotModel.perturbed(env.nominal_model, env.joint_names, error, np.random.default_rng(seed))
+    return RobotModel(perturbed_model(env.nominal_model, error, np.random.default_rng(seed)), env.joint_names)
 
 
-@pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
-def test_computed_torque_with_the_exact_model_gives_linear_error_dynamics(robot, scenario):
-    """E'' + Kd e' + Kp e = 0 holds exactly at each sampling instant (plant forward dynamics).
+def plant_forward(model, qpos, qvel, ctrl):
+    """Returns MuJoCo's (qacc, M, qfrc_constraint) at a state under a torque: the plant's own forward dynamics."""
+    data = mujoco.MjData(model)
+    data.qpos[:], data.qvel[:], data.ctrl[:] = qpos, qvel, ctrl
+    mujoco.mj_forward(model, data)
+    mass = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, mass)
+    return data.qacc.copy(), mass, data.qfrc_constraint.copy()
 
-    Over each zero-order-hold interval the residual is first order in the period: it halves when T halves.
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_computed_torque_cancels_the_plant_up_to_the_coulomb_sign_it_takes_from_the_reference(robot):
+    """M(q) (u - qdd) = -(F tanh(qd_ref / w) + the plant's dry-friction force) at every sampled state.
+
+    Computed torque cancels M, C, g and the viscous friction at the measured state and takes the Coulomb
+    sign from the reference velocity, so the plant's acceleration (MuJoCo's forward dynamics at the logged
+    state and torque) differs from the commanded u only by the Coulomb mismatch, whose plant side is MuJoCo's
+    own friction constraint force. Where every joint slides (|qd|, |qd_ref| > 0.15 rad/s, same sign) the
+    mismatch is zero and the error dynamics e'' + Kd e' + Kp e = 0 hold exactly.
+    """
+    env, law, history = run_law(robot, "computed_torque", "sinusoid", duration=2.0, initial_noise=0.05)
+    kp, kd = law.kp, law.kd
+    e, de = history.q_ref - history.q, history.qd_ref - history.qd
+    commanded = history.qdd_ref + kd * de + kp * e
+    coulomb = env.model.dof_frictionloss
+    sliding_samples = 0
+    for k in range(0, len(history.t), 7):
+        qacc, mass, constraint = plant_forward(env.model, history.qpos[k], history.qvel[k], history.tau[k])
+        mismatch = coulomb * smooth_sign(history.qd_ref[k], law.model.joint_friction_model.width) + constraint
+        # Both sides are O(100) N m on the PUMA: 1e-9 N m is round-off of the two inverse dynamics.
+        np.testing.assert_allclose(mass @ (commanded[k] - qacc), -mismatch, atol=1e-9, err_msg=f"k = {k}")
+        speed, reference_speed = history.qd[k], history.qd_ref[k]
+        sliding = np.all((np.abs(speed) > SLIDING_SPEED) & (speed * reference_speed > 0) | (coulomb == 0))
+        if sliding:
+            sliding_samples += 1
+            np.testing.assert_allclose(commanded[k] - qacc, 0.0, atol=1e-9, err_msg=f"k = {k}, sliding")
+    assert sliding_samples > 10
+
+
+def test_computed_torque_residual_is_first_order_in_the_control_period():
+    """On the frictionless 2R the sampled error dynamics' residual halves when the control period halves.
+
+    Over each zero-order-hold interval the command drifts from the ideal one by at most T |du/dt|.
     """
     residuals = {}
     for period in (0.001, 0.0005):
-        trace = run_closed_loop(robot, "computed_torque", "sinusoid", scenario=scenario, duration=1.0,
-                                initial_noise=0.05, timestep=period, control_period=period)  # fmt: skip
-        kp, kd = trace.controller.kp, trace.controller.kd
-        e, de = trace.q_ref - trace.q, trace.qd_ref - trace.qd
-        qd_next = np.vstack([trace.qd[1:], trace.final_qd])
-        residual = trace.qdd_ref - (qd_next - trace.qd) / period + kd * de + kp * e
-        commanded = trace.qdd_ref + kd * de + kp * e
-        # A held command drifts from the ideal one by at most T |du/dt| = |u_(k+1) - u_k| over an interval.
+        _, law, history = run_law("planar_2r", "computed_torque", "sinusoid", duration=1.0, initial_noise=0.05,
+                                  timestep=period, control_period=period)  # fmt: skip
+        e, de = history.q_ref - history.q, history.qd_ref - history.qd
+        qd_next = history.qd[1:]
+        commanded = history.qdd_ref + law.kd * de + law.kp * e
+        residual = commanded[:-1] - (qd_next - history.qd[:-1]) / period
         assert np.abs(residual).max() <= np.abs(np.diff(commanded, axis=0)).max()
         residuals[period] = np.sqrt(np.mean(residual**2))
-        if period == 0.001:
-            model, data = trace.env.model, mujoco.MjData(trace.env.model)
-            for k in range(0, len(trace.t), 97):
-                data.qpos[:], data.qvel[:], data.ctrl[:] = trace.q[k], trace.qd[k], trace.tau[k]
-                mujoco.mj_forward(model, data)
-                instantaneous = trace.qdd_ref[k] - data.qacc + kd * de[k] + kp * e[k]
-                np.testing.assert_allclose(instantaneous, 0.0, atol=1e-9, err_msg=f"t = {trace.t[k]}")
     assert residuals[0.001] / residuals[0.0005] == pytest.approx(2.0, rel=0.1)
 
 
-@pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
-def test_pd_plus_lyapunov_function_does_not_increase(robot, scenario):
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_pd_plus_lyapunov_function_decreases_but_for_the_work_of_the_plant_friction_the_model_misses(robot):
     """V = 1/2 de' M(q) de + 1/2 e' Kp e (Paden-Panja) decreases along a run from a perturbed start.
 
-    The only increases are sampling effects below 1e-6 V(0).
+    PD+ evaluates the model's friction f at the reference velocity; with the plant's friction f_p,
+    dV/dt = -de' Kd de + P, P = -de' (f(qd_ref) - f_p(qd)). P <= 0 wherever the plant's friction is the model's
+    (f is monotone), so V cannot increase there. Inside MuJoCo's soft dry-friction zone f_p is not a function of
+    the velocity and P can be positive: every increase of V is bounded by that work T max(P, 0), with f_p read
+    from MuJoCo's own damping and friction constraint force at the logged state, plus sampling effects below
+    1e-6 V(0). The 2R has no friction (P = 0).
     """
-    trace = run_closed_loop(robot, "pd_plus", "sinusoid", scenario=scenario, duration=3.0, initial_noise=0.1)
-    plant = RobotModel(trace.env.model, trace.env.joint_names)
-    e, de = trace.q_ref - trace.q, trace.qd_ref - trace.qd
-    kp = trace.controller.kp
-    lyapunov = np.array([0.5 * de[k] @ plant.mass_matrix(trace.q[k]) @ de[k] + 0.5 * e[k] @ (kp * e[k])
+    env, law, history = run_law(robot, "pd_plus", "sinusoid", duration=3.0, initial_noise=0.1)
+    plant = RobotModel(env.model, env.joint_names)
+    e, de = history.q_ref - history.q, history.qd_ref - history.qd
+    lyapunov = np.array([0.5 * de[k] @ plant.mass_matrix(history.q[k]) @ de[k] + 0.5 * e[k] @ (law.kp * e[k])
                          for k in range(len(e))])  # fmt: skip
-    assert np.diff(lyapunov).max() <= 1e-6 * lyapunov[0]
+    friction_work = np.zeros(len(e) - 1)
+    for k in range(len(e) - 1):
+        _, _, constraint = plant_forward(env.model, history.qpos[k], history.qvel[k], history.tau[k])
+        plant_friction = env.model.dof_damping * history.qd[k] - constraint
+        power = -de[k] @ (law.model.friction(history.q[k], history.qd_ref[k]) - plant_friction)
+        friction_work[k] = env.control_period * max(power, 0.0)
+    assert np.all(np.diff(lyapunov) <= friction_work + 1e-6 * lyapunov[0])
     assert lyapunov[-1] < 1e-4 * lyapunov[0]
 
 
-@pytest.mark.parametrize("robot, scenario", EXACT_PLANTS)
-def test_slotine_li_lyapunov_function_does_not_increase(robot, scenario):
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_slotine_li_lyapunov_function_does_not_increase(robot):
     """V = 1/2 s' M(q) s + 1/2 theta_err' Gamma^-1 theta_err (Slotine-Li) decreases from a 30 % wrong model.
 
-    V decreases along a run that starts from a 30 % wrong model; the only increases are sampling effects
+    theta includes the friction coefficients, which the law adapts; the only increases are sampling effects
     below 1e-3 V(0) per step.
     """
-    trace = run_closed_loop(robot, "adaptive", "sinusoid", scenario=scenario, duration=3.0, model=wrong_model(robot))
-    plant = RobotModel(trace.env.model, trace.env.joint_names)
-    law = trace.controller
+    env, law, history = run_law(robot, "adaptive", "sinusoid", duration=3.0, model=wrong_model(robot))
+    plant = RobotModel(env.model, env.joint_names)
     theta_true = plant.parameters()
-    theta_hat = np.vstack([law.theta_initial] + [signals["theta_hat"] for signals in trace.signals[:-1]])
-    s = np.array([signals["s"] for signals in trace.signals])
-    lyapunov = np.array([0.5 * s[k] @ plant.mass_matrix(trace.q[k]) @ s[k]
+    theta_hat = np.vstack([law.theta_initial, history.signals["theta_hat"][:-1]])
+    s = history.signals["s"]
+    lyapunov = np.array([0.5 * s[k] @ plant.mass_matrix(history.q[k]) @ s[k]
                          + 0.5 * np.sum((theta_hat[k] - theta_true) ** 2 / law.gamma)
                          for k in range(len(s))])  # fmt: skip
     assert np.diff(lyapunov).max() <= 1e-3 * lyapunov[0]
     assert lyapunov[-1] < lyapunov[0]
 
 
-def test_adaptive_law_learns_a_30_percent_wrong_puma_model_under_persistent_excitation():
-    """The adaptive law learns a 30 % wrong model of the frictionless PUMA under persistent excitation.
+def test_adaptive_law_learns_a_30_percent_wrong_puma_model_with_its_friction():
+    """Under model_error (masses, inertias, friction 30 % off) the adaptive law converges on the PUMA as it is.
 
-    With six incommensurate sinusoids (0.37-0.92 Hz) as the excitation, the RMS error of the last second is
-    below a tenth of the first second's, and the estimates stay bounded.
+    On the default sinusoid (persistent excitation), 20 s, seed 1: the RMS error of the last second is below
+    a tenth of the first second's, and the estimates stay within three times each parameter's size of the
+    truth.
     """
-    frequencies = (1.5 * np.array([0.25, 0.31, 0.37, 0.43, 0.53, 0.61])).tolist()
-    trace = run_closed_loop("puma560", "adaptive", "sinusoid", scenario="model_error+friction_off", duration=30.0,
-                            model=wrong_model("puma560"), task_params={"frequency": frequencies})  # fmt: skip
-    error = trace.q_ref - trace.q
+    result = run_episode(RunConfig("puma560", "adaptive", "sinusoid", scenario="model_error", seed=1, duration=20.0))
+    assert not result.diverged
+    history = result.history
+    error = history.q_ref - history.q
     first, last = np.sqrt(np.mean(error[:1000] ** 2)), np.sqrt(np.mean(error[-1000:] ** 2))
     assert last < first / 10, (first, last)
-    theta_hat = np.array([signals["theta_hat"] for signals in trace.signals])
-    theta_true = RobotModel(trace.env.model, trace.env.joint_names).parameters()
+    env = ArmEnv("puma560")
+    theta_true = env.robot_model().parameters()
     scale = np.maximum(np.abs(theta_true), 1e-3)
-    assert np.all(np.abs(theta_hat - theta_true) <= 3 * scale), "an estimate wandered off"
+    assert np.all(np.abs(history.signals["theta_hat"] - theta_true) <= 3 * scale), "an estimate wandered off"
 
 
 def test_parameter_projection_keeps_the_estimates_in_their_box():
     """With parameter_bound = 0.2 every estimate stays within 20 % of its initial value."""
-    trace = run_closed_loop("planar_2r", "adaptive", "sinusoid", duration=3.0, model=wrong_model("planar_2r"),
-                            gains={"parameter_bound": 0.2, "adaptation_rate": 100.0})  # fmt: skip
-    start = trace.controller.theta_initial
-    for signals in trace.signals:
-        assert np.all(np.abs(signals["theta_hat"] - start) <= 0.2 * np.abs(start) + 1e-15)
+    _, law, history = run_law("planar_2r", "adaptive", "sinusoid", duration=3.0, model=wrong_model("planar_2r"),
+                              gains={"parameter_bound": 0.2, "adaptation_rate": 100.0})  # fmt: skip
+    start = law.theta_initial
+    assert np.all(np.abs(history.signals["theta_hat"] - start) <= 0.2 * np.abs(start) + 1e-15)
 
 
-@pytest.mark.parametrize("robot", ["planar_2r", "puma560"])
+@pytest.mark.parametrize("robot", ROBOTS)
 @pytest.mark.parametrize("task", ["step", "sinusoid"])
 def test_sliding_variable_stays_in_the_boundary_layer_after_reaching_it(robot, task):
     """The sliding variable stays in the boundary layer once it has reached it, despite a 30 % wrong model.
 
-    With a 30 % wrong model (and, on the PUMA, the plant's friction), once |s_i| <= Phi_i for every joint
-    it stays there: the switching gain from the stated bounds dominates the model error.
+    With the model_error perturbation (and, on the PUMA, the plant's friction), once |s_i| <= Phi_i for every
+    joint it stays there: the switching gain from the stated bounds dominates the model error.
     """
-    trace = run_closed_loop(robot, "sliding_mode", task, model=wrong_model(robot), initial_noise=0.05)
-    s = np.abs(np.array([signals["s"] for signals in trace.signals]))
-    layer = np.array([signals["boundary_layer"] for signals in trace.signals])
-    inside = np.all(s <= layer, axis=1)
+    env, _, history = run_law(robot, "sliding_mode", task, model=wrong_model(robot), initial_noise=0.05)
+    s = np.abs(history.signals["s"])
+    inside = np.all(s <= history.signals["boundary_layer"], axis=1)
     reached = int(np.argmax(inside))
     assert inside[reached], "the layer was never reached"
-    assert reached * trace.env.control_period < 0.5
-    assert inside[reached:].all(), f"left the layer at t = {trace.t[reached + np.argmin(inside[reached:])]} s"
+    assert reached * env.control_period < 0.5
+    assert inside[reached:].all(), f"left the layer at t = {history.t[reached + np.argmin(inside[reached:])]} s"
 
 
-@pytest.mark.parametrize("robot", ["planar_2r", "puma560"])
+@pytest.mark.parametrize("robot", ROBOTS)
 def test_on_the_model_error_scenario_adaptation_beats_a_wrong_computed_torque(robot):
     """On the model_error scenario, Slotine-Li beats computed torque that has the same wrong model.
 

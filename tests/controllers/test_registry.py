@@ -7,7 +7,9 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
+from armbench.benchmarks.episode import RunConfig, run_episode
 from armbench.controllers import base, controller_names, get_controller_class, make_controller
+from armbench.dynamics import RobotModel, perturbed_model
 from armbench.envs import ROBOTS, ArmEnv
 
 
@@ -101,3 +103,27 @@ def test_unknown_or_badly_sized_gain_is_an_error_listing_the_valid_ones():
         make_controller("pd", env, gains={"kpp": 1.0})
     with pytest.raises(ValueError, match="needs 1 or 2 values"):
         make_controller("pd", env, gains={"kp": [1.0, 2.0, 3.0]})
+
+
+def test_default_gains_are_designed_from_the_model_the_controller_is_given():
+    """Under a wrong model the designed gains follow the wrong inertia (kp = m_belief w^2), not the plant's."""
+    env = ArmEnv("puma560")
+    belief = RobotModel(perturbed_model(env.nominal_model, 0.3, np.random.default_rng(5)), env.joint_names)
+    inertia = np.diag(belief.mass_matrix(env.home_configuration))
+    assert not np.allclose(inertia, np.diag(env.robot_model().mass_matrix(env.home_configuration)))
+    controller = make_controller("pd", env, model=belief)
+    np.testing.assert_allclose(controller.kp, inertia * env.robot.bandwidth**2, rtol=1e-12)
+
+
+def test_an_episode_builds_one_dynamics_model(monkeypatch):
+    """run_episode under model_error builds the perturbed belief only: one RobotModel, no nominal one besides."""
+    built = []
+    original = RobotModel.__init__
+
+    def counting(self, *args, **kwargs):
+        built.append(args[0])
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(RobotModel, "__init__", counting)
+    run_episode(RunConfig("puma560", "sliding_mode", "step", scenario="model_error", duration=0.01))
+    assert len(built) == 1

@@ -6,11 +6,12 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from mujoco_reference import joint_friction
 
-from armbench.dynamics import RobotModel
 from armbench.dynamics import (
     ClosedChainRobotModel,
     LoopClosureError,
+    RobotModel,
     perturbed_model,
     perturbed_robot_model_for,
     robot_model_for,
@@ -305,21 +306,25 @@ def test_mdot_minus_2c_is_skew_and_c_is_the_christoffel_form_of_the_reduced_mass
 
 @pytest.mark.parametrize("variant", ["parallel_3rrr", "weld"])
 def test_regressor_times_parameters_is_the_reduced_dynamics(variant):
-    """Y_a(q, qd, qd_r, qdd_r) theta = M_a qdd_r + C_a(q, qd) qd_r + g_a, also for a wrong model.
+    """Y_a(q, qd, qd_r, qdd_r) theta = M_a qdd_r + C_a(q, qd) qd_r + g_a + G' f(G qd_r), also for a wrong model.
 
-    A model with wrong inertial parameters has the same Y_a: it depends on the kinematics only.
+    f is every tree joint's viscous and smooth Coulomb friction, written out from the MJCF. A model with wrong
+    inertial and friction parameters has the same Y_a: it depends on the kinematics only.
     """
     model, joints, home, _ = load_variant(variant)
     robot = ClosedChainRobotModel(model, joints)
     wrong = ClosedChainRobotModel(perturbed_model(model, 0.3, np.random.default_rng(8)), joints)
     theta = robot.parameters()
+    width = robot._tree.joint_friction_model.width
     assert len(theta) == len(robot.parameter_names())
     assert not np.allclose(wrong.parameters(), theta)
     rng = np.random.default_rng(9)
     for _ in range(10):
         q = home + rng.uniform(-0.2, 0.2, robot.n)
         qd, qd_r, qdd_r = rng.uniform(-3, 3, size=(3, robot.n))
-        expected = robot.mass_matrix(q) @ qdd_r + robot.coriolis(q, qd, qd_r) + robot.gravity(q)
+        velocity_map = robot.velocity_map(q)
+        friction = velocity_map.T @ joint_friction(model, velocity_map @ qd_r, width)
+        expected = robot.mass_matrix(q) @ qdd_r + robot.coriolis(q, qd, qd_r) + robot.gravity(q) + friction
         # Both sides sum the same MuJoCo terms in another order: round-off only.
         for name, model_used in [("exact", robot), ("perturbed", wrong)]:
             np.testing.assert_allclose(
@@ -332,18 +337,20 @@ def test_regressor_times_parameters_is_the_reduced_dynamics(variant):
 
 
 def test_inverse_dynamics_and_bias_are_the_sums_of_their_terms(parallel_3rrr):
-    """inverse_dynamics = M_a qdd + C_a(q, qd) qd + g_a and bias = C_a(q, qd) qd + g_a.
+    """inverse_dynamics = M_a qdd + C_a(q, qd) qd + g_a + f_a(qd) and bias = C_a(q, qd) qd + g_a.
 
-    The polarization C_a qd and the direct bias are independent computations.
+    The polarization C_a qd and the direct bias are independent computations; f_a is the drives' damping
+    G' D G qd, written out from the MJCF.
     """
     robot, rng = ClosedChainRobotModel(parallel_3rrr, ACTUATED), np.random.default_rng(10)
     for q, qd in random_states(10, seed=11):
         qdd = rng.uniform(-50, 50, 3)
         bias = robot.coriolis(q, qd, qd) + robot.gravity(q)
+        velocity_map = robot.velocity_map(q)  # the 3-RRR has no dry friction: the sign width does not matter
         np.testing.assert_allclose(robot.bias(q, qd), bias, rtol=1e-9, atol=1e-12)
         np.testing.assert_allclose(
             robot.inverse_dynamics(q, qd, qdd),
-            robot.mass_matrix(q) @ qdd + bias,
+            robot.mass_matrix(q) @ qdd + bias + velocity_map.T @ joint_friction(parallel_3rrr, velocity_map @ qd, 1.0),
             rtol=1e-9,
             atol=1e-12,
         )
@@ -447,62 +454,3 @@ def test_factory_returns_robot_model_for_serial_arms_and_closed_chain_model_for_
     assert type(robot_model_for(parallel_3rrr, ACTUATED)) is ClosedChainRobotModel
     wrong = perturbed_robot_model_for(parallel_3rrr, ACTUATED, 0.1, rng)
     assert type(wrong) is ClosedChainRobotModel
-
-
-def circle_reference(t: float, radius: float, frequency: float, h: float = 1e-4):
-    """Returns q_a, qd_a, qdd_a (shape (3,) each) of the platform on a circle about home.
-
-    From the IK; the rates are central differences over h = 1e-4 s (truncation ~h^2 |q''''|, about
-    1e-7 rad/s^2).
-    """
-
-    def actuated(time: float) -> np.ndarray:
-        angle = 2 * np.pi * frequency * time
-        pose = kin.HOME_POSE + [radius * np.cos(angle), radius * np.sin(angle), 0.0]
-        return kin.qpos_from_pose(pose, kin.HOME_MODE)[ACTUATED_QPOS]
-
-    before, now, after = actuated(t - h), actuated(t), actuated(t + h)
-    return now, wrapped(after - before) / (2 * h), wrapped(after - 2 * now + before) / h**2
-
-
-def loop_gap(model: mujoco.MjModel, data: mujoco.MjData) -> float:
-    """Returns the largest distance between the two sites of a loop closure, m."""
-    sites = zip(model.eq_obj1id, model.eq_obj2id, strict=True)
-    return max(np.linalg.norm(data.site_xpos[a] - data.site_xpos[b]) for a, b in sites)
-
-
-def test_computed_torque_with_the_exact_reduced_model_tracks_a_platform_circle(parallel_3rrr):
-    """Computed torque on the reduced model tracks a 3 cm, 1 Hz platform circle below 1e-4 rad RMS.
-
-    tau = M_a (qdd_ref + Kd de + Kp e) + C_a qd + g_a at 1 kHz, held over four 0.25 ms RK4 steps,
-    within the drives' 4.2 N m, and the loops stay closed.
-    """
-    model, period, radius, frequency = parallel_3rrr, 1e-3, 0.03, 1.0
-    robot, data = ClosedChainRobotModel(model, ACTUATED), mujoco.MjData(model)
-    substeps = round(period / model.opt.timestep)
-    assert substeps == 4
-    # Error dynamics (s + w)^2 with w = 50 rad/s: w T = 0.05, well inside what a 1 kHz loop holds.
-    kp, kd = 50.0**2, 2 * 50.0
-    # The drives' viscous loss (MJCF damping at the A joints) is not rigid-body dynamics, so no
-    # RobotModel carries it; the law adds the known torque G' D G qd (without it: 7e-4 rad RMS).
-    damping = np.diag(model.dof_damping)
-    q, qd, _ = circle_reference(0.0, radius, frequency)
-    data.qpos[:], data.qvel[:] = robot.full_configuration(q), robot.velocity_map(q) @ qd
-    errors, gaps, peak_torque = [], [], 0.0
-    for step in range(1000):
-        q_ref, qd_ref, qdd_ref = circle_reference(step * period, radius, frequency)
-        q, qd = data.qpos[ACTUATED_QPOS].copy(), data.qvel[ACTUATED_QPOS].copy()
-        errors.append(wrapped(q_ref - q))
-        acceleration = qdd_ref + kd * (qd_ref - qd) + kp * (q_ref - q)
-        velocity_map = robot.velocity_map(q)
-        viscous = velocity_map.T @ damping @ velocity_map @ qd
-        data.ctrl[:] = robot.inverse_dynamics(q, qd, acceleration) + viscous
-        peak_torque = max(peak_torque, np.max(np.abs(data.ctrl)))
-        for _ in range(substeps):
-            mujoco.mj_step(model, data)
-            gaps.append(loop_gap(model, data))
-    rms = np.sqrt(np.mean(np.square(errors)))
-    # Measured: RMS 7e-6 rad, peak torque 0.26 N m, loop gap 2e-10 m.
-    assert rms < 1e-4, f"RMS actuated-joint error {rms} rad"
-    assert peak_torque <= 4.2, f"torque {peak_torque} N m beyond the drives' limit"
-    assert max(gaps) < 1e-8, f"loop gap {max(gaps)} m"

@@ -3,21 +3,21 @@
 import mujoco
 import numpy as np
 import pytest
-from mujoco_reference import inverse_dynamics
+from mujoco_reference import inverse_dynamics, joint_friction
 
 from armbench.dynamics import RobotModel, perturbed_model
 
 # A 3-joint spatial chain (hinge, slide, hinge) with tilted axes, rotated frames, off-diagonal inertias,
-# armature and gravity off the z axis: every term of the regressor is exercised.
+# armature, viscous and dry friction and gravity off the z axis: every term of the regressor is exercised.
 CHAIN_XML = """
 <mujoco>
   <option gravity="0.3 -1 -9.81"/>
   <worldbody>
     <body name="a" pos="0.1 0.2 0.3" quat="0.9 0.1 0.3 0.2">
-      <joint name="j1" axis="0.3 0.5 0.8" armature="0.2"/>
+      <joint name="j1" axis="0.3 0.5 0.8" armature="0.2" damping="0.7" frictionloss="1.3"/>
       <inertial pos="0.1 -0.05 0.2" mass="2.3" fullinertia="0.3 0.2 0.25 0.01 -0.02 0.03"/>
       <body name="b" pos="0.4 0.1 -0.1" quat="0.7 -0.2 0.5 0.1">
-        <joint name="j2" type="slide" axis="1 0.2 0.1" armature="0.1"/>
+        <joint name="j2" type="slide" axis="1 0.2 0.1" armature="0.1" damping="2.1" frictionloss="0.4"/>
         <inertial pos="0 0.1 0.05" mass="1.1" fullinertia="0.05 0.04 0.03 0.002 0.001 -0.003"/>
         <body name="c" pos="0 0.3 0">
           <joint name="j3" axis="0 1 0"/>
@@ -40,21 +40,31 @@ def chain():
 
 
 def test_regressor_times_parameters_is_inverse_dynamics(chain):
-    """Y(q, qd, qd, qdd) theta = mj_rne + armature qdd to 1e-9 at random states."""
+    """Y(q, qd, qd, qdd) theta = mj_rne + armature qdd + D qd + F tanh(qd / w) to 1e-9 at random states.
+
+    The same torque is the model's inverse dynamics, friction included.
+    """
     robot = RobotModel(chain, JOINTS)
     theta = robot.parameters()
-    assert len(theta) == len(robot.parameter_names()) == 3 * 10 + 3
-    for q, qd, qdd in np.random.default_rng(0).normal(0, 2, size=(20, 3, 3)):
-        np.testing.assert_allclose(robot.regressor(q, qd, qd, qdd) @ theta,
-                                   inverse_dynamics(chain, q, qd, qdd), atol=1e-9)  # fmt: skip
+    assert len(theta) == len(robot.parameter_names()) == 3 * 10 + 3 * 3
+    width = robot.joint_friction_model.width
+    rng = np.random.default_rng(0)
+    # Half the velocities inside the Coulomb sign's smoothing zone, half far outside it.
+    for q, qd, qdd in rng.normal(0, 2, size=(20, 3, 3)):
+        for velocity in (qd, qd * width):
+            expected = inverse_dynamics(chain, q, velocity, qdd) + joint_friction(chain, velocity, width)
+            np.testing.assert_allclose(robot.regressor(q, velocity, velocity, qdd) @ theta, expected, atol=1e-9)
+            np.testing.assert_allclose(robot.inverse_dynamics(q, velocity, qdd), expected, atol=1e-9)
 
 
 def test_regressor_with_reference_velocity_uses_the_christoffel_coriolis(chain):
-    """Y(q, qd, qd_r, qdd_r) theta = M qdd_r + C(q, qd) qd_r + g with the polarization C."""
+    """Y(q, qd, qd_r, qdd_r) theta = M qdd_r + C(q, qd) qd_r + g + f(qd_r) with the polarization C."""
     robot = RobotModel(chain, JOINTS)
     theta = robot.parameters()
+    width = robot.joint_friction_model.width
     for q, qd, qd_r, qdd_r in np.random.default_rng(1).normal(0, 2, size=(20, 4, 3)):
-        expected = robot.mass_matrix(q) @ qdd_r + robot.coriolis(q, qd, qd_r) + robot.gravity(q)
+        expected = (robot.mass_matrix(q) @ qdd_r + robot.coriolis(q, qd, qd_r) + robot.gravity(q)
+                    + joint_friction(chain, qd_r, width))  # fmt: skip
         np.testing.assert_allclose(robot.regressor(q, qd, qd_r, qdd_r) @ theta, expected, atol=1e-9)
 
 
@@ -80,11 +90,15 @@ def test_parameters_are_the_standard_inertial_parameters(chain):
     np.testing.assert_allclose([theta["c.Ixx"], theta["c.Ixz"], theta["c.Iyy"], theta["c.Izz"]],
                                [inertia[0, 0], inertia[0, 2], inertia[1, 1], inertia[2, 2]], atol=1e-12)  # fmt: skip
     assert theta["j1.armature"] == pytest.approx(0.2)
+    assert (theta["j1.viscous"], theta["j2.viscous"], theta["j1.coulomb"], theta["j2.coulomb"]) == (0.7, 2.1, 1.3, 0.4)
 
 
 @pytest.mark.parametrize("robot", ["planar_2r", "puma560", "roboturb_planar", "roboturb"])
 def test_regressor_of_every_serial_robot_reproduces_its_inverse_dynamics(robot):
-    """On the shipped models too: Y theta = mj_rne + armature qdd at random states (1e-9 of the torque scale)."""
+    """On the shipped models too: Y theta = mj_rne + armature qdd + friction at random states.
+
+    The tolerance is 1e-9 of the torque scale.
+    """
     from armbench.envs import ArmEnv
 
     env = ArmEnv(robot)
@@ -95,6 +109,7 @@ def test_regressor_of_every_serial_robot_reproduces_its_inverse_dynamics(robot):
     for _ in range(10):
         q = env.home_configuration + rng.normal(0, 0.3, model.nv)
         qd, qdd = rng.normal(0, 1, (2, model.nv))
-        expected = inverse_dynamics(model, q, qd, qdd)
+        width = robot_model.joint_friction_model.width
+        expected = inverse_dynamics(model, q, qd, qdd) + joint_friction(model, qd, width)
         np.testing.assert_allclose(robot_model.regressor(q, qd, qd, qdd) @ theta, expected,
                                    atol=1e-9 * max(1.0, np.abs(expected).max()))  # fmt: skip

@@ -182,7 +182,8 @@ def test_signal_keys_and_vector_lengths_are_fixed_by_the_first_step(tmp_path, mo
     data = mujoco.MjData(model)
     z = np.zeros(3)
     with Recorder(tmp_path / "run.mcap", model, model_xml="", config={}, metadata={}) as rec:
-        rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z, signals={"e": 1.0})
+        rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z,
+                     signals={"e": 1.0})
         with pytest.raises(ValueError, match=r"missing \['e'\], unexpected \['f'\]"):
             rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z,
                          signals={"f": 1.0})
