@@ -18,16 +18,18 @@ from armbench.dynamics import DynamicsModel
 @register_controller("computed_torque")
 @dataclass
 class ComputedTorque:
-    """tau = M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_ref / w), u = qdd_ref + Kd de + Kp e.
+    """tau = M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_r / w), u = qdd_ref + Kd de + Kp e.
 
     Everything that is a smooth function of the measured state is cancelled at that state (M, C, g and the
-    viscous friction D qd); the Coulomb friction F takes its sign from the reference velocity. The measured
-    velocity crosses zero at every reversal, where the plant's dry friction sticks and the measured sign
-    turns each small oscillation into a torque step of 2F: on the PUMA sinusoid (6 s, seed 1) the measured
-    sign gives 1.5e-3 rad RMS, the reference's 2.3e-4. With the exact model the error then obeys
-    e'' + Kd e' + Kp e = M(q)^-1 F (s_plant - tanh(qd_ref / w)), s_plant the plant's normalised dry friction,
-    which is zero wherever the joint slides in the reference's direction (|qd|, |qd_ref| outside both
-    friction zones), and the linear error dynamics hold exactly there.
+    viscous friction D qd); the Coulomb friction F takes its sign from qd_r = qd_ref + (Kp / Kd) e, the
+    velocity the error dynamics ask for. The measured velocity crosses zero at every reversal, where the
+    plant's dry friction sticks and the measured sign turns each small oscillation into a torque step of 2F
+    (on the PUMA sinusoid, 6 s, seed 1: 1.5e-3 rad RMS against 2.3e-4); the reference velocity alone is zero
+    at a set point, so nothing would break the dry friction there (the PUMA's step stops 0.038 rad short;
+    with qd_r, 2.6e-9 rad). With the exact model the error then obeys
+    e'' + Kd e' + Kp e = M(q)^-1 F (s_plant - tanh(qd_r / w)), s_plant the plant's normalised dry friction,
+    which is zero wherever the joint slides in qd_r's direction (|qd|, |qd_r| outside both friction zones):
+    there the linear error dynamics hold exactly.
 
     Attributes:
         kp: 1/s^2, shape (n,).
@@ -55,11 +57,15 @@ class ComputedTorque:
         return obs["qdd_ref"] + self.kd * (obs["qd_ref"] - obs["qd"]) + self.kp * (obs["q_ref"] - obs["q"])
 
     def act(self, obs: Observation) -> np.ndarray:
-        """Returns M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_ref / w) for the commanded acceleration u."""
+        """Returns M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_r / w) for the commanded acceleration u."""
         q, qd, model = obs["q"], obs["qd"], self.model
         self._acceleration = self.commanded_acceleration(obs)
-        friction = model.friction(q, qd, sign_velocity=obs["qd_ref"])
+        friction = model.friction(q, qd, sign_velocity=self.friction_sign_velocity(obs))
         return model.mass_matrix(q) @ self._acceleration + model.bias(q, qd) + friction
+
+    def friction_sign_velocity(self, obs: Observation) -> np.ndarray:
+        """Returns qd_r = qd_ref + (Kp / Kd) e, whose sign the Coulomb compensation takes."""
+        return obs["qd_ref"] + (self.kp / self.kd) * (obs["q_ref"] - obs["q"])
 
     def signals(self) -> dict[str, Any]:
         """Returns the commanded acceleration u, rad/s^2."""

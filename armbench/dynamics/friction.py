@@ -21,7 +21,8 @@ import numpy as np
 # friction is F sign(v) exactly, and the model's is within 0.5 % of it beyond 3 w = 0.009 rad/s. A sign
 # fed with a reference velocity crosses the zone 2 w wide in about 8 control periods at the default
 # sinusoid's reversals (0.74 rad/s^2): smooth for a 1 kHz loop. Measured on the PUMA sinusoid with computed
-# torque (6 s, seed 1): RMS error 2.3e-4 rad at w = 0.003, 2.9e-4 at 0.01, 5.0e-4 at 0.03.
+# torque (6 s, seed 1, Coulomb sign from the reference velocity): RMS error 2.3e-4 rad at w = 0.003, 2.9e-4 at
+# 0.01, 5.0e-4 at 0.03.
 DEFAULT_SIGN_WIDTH = 0.003
 
 

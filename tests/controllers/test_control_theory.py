@@ -47,14 +47,14 @@ def plant_forward(model, qpos, qvel, ctrl):
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
-def test_computed_torque_cancels_the_plant_up_to_the_coulomb_sign_it_takes_from_the_reference(robot):
-    """M(q) (u - qdd) = -(F tanh(qd_ref / w) + the plant's dry-friction force) at every sampled state.
+def test_computed_torque_cancels_the_plant_up_to_the_coulomb_sign_it_takes_from_the_error_dynamics(robot):
+    """M(q) (u - qdd) = -(F tanh(qd_r / w) + the plant's dry-friction force) at every sampled state.
 
     Computed torque cancels M, C, g and the viscous friction at the measured state and takes the Coulomb
-    sign from the reference velocity, so the plant's acceleration (MuJoCo's forward dynamics at the logged
-    state and torque) differs from the commanded u only by the Coulomb mismatch, whose plant side is MuJoCo's
-    own friction constraint force. Where every joint slides (|qd|, |qd_ref| > 0.15 rad/s, same sign) the
-    mismatch is zero and the error dynamics e'' + Kd e' + Kp e = 0 hold exactly.
+    sign from qd_r = qd_ref + (Kp / Kd) e, so the plant's acceleration (MuJoCo's forward dynamics at the
+    logged state and torque) differs from the commanded u only by the Coulomb mismatch, whose plant side is
+    MuJoCo's own friction constraint force. Where every joint slides (|qd|, |qd_r| > 0.15 rad/s, same sign)
+    the mismatch is zero and the error dynamics e'' + Kd e' + Kp e = 0 hold exactly.
     """
     env, law, history = run_law(robot, "computed_torque", "sinusoid", duration=2.0, initial_noise=0.05)
     kp, kd = law.kp, law.kd
@@ -64,11 +64,13 @@ def test_computed_torque_cancels_the_plant_up_to_the_coulomb_sign_it_takes_from_
     sliding_samples = 0
     for k in range(0, len(history.t), 7):
         qacc, mass, constraint = plant_forward(env.model, history.qpos[k], history.qvel[k], history.tau[k])
-        mismatch = coulomb * smooth_sign(history.qd_ref[k], law.model.joint_friction_model.width) + constraint
+        sign_velocity = history.qd_ref[k] + law.kp / law.kd * e[k]
+        mismatch = coulomb * smooth_sign(sign_velocity, law.model.joint_friction_model.width) + constraint
         # Both sides are O(100) N m on the PUMA: 1e-9 N m is round-off of the two inverse dynamics.
         np.testing.assert_allclose(mass @ (commanded[k] - qacc), -mismatch, atol=1e-9, err_msg=f"k = {k}")
-        speed, reference_speed = history.qd[k], history.qd_ref[k]
-        sliding = np.all((np.abs(speed) > SLIDING_SPEED) & (speed * reference_speed > 0) | (coulomb == 0))
+        speed = history.qd[k]
+        sliding = np.all((np.minimum(np.abs(speed), np.abs(sign_velocity)) > SLIDING_SPEED)
+                         & (speed * sign_velocity > 0) | (coulomb == 0))  # fmt: skip
         if sliding:
             sliding_samples += 1
             np.testing.assert_allclose(commanded[k] - qacc, 0.0, atol=1e-9, err_msg=f"k = {k}, sliding")
