@@ -29,7 +29,8 @@ class Scenario:
             rad; a prismatic joint gets ``PRISMATIC_NOISE_RATIO`` m per rad of it.
         velocity_noise: the same for the measured qd, rad/s.
         model_error: relative error bound of the controller's model: each body's mass, inertia and
-            centre-of-mass offset and each joint's armature are scaled by 1 + U(-e, e) (seeded).
+            centre-of-mass offset and each joint's armature, viscous damping and dry friction are scaled by
+            1 + U(-e, e) (seeded; ``armbench.dynamics.perturbed_model``).
         control_period: the sampling period this condition imposes, s (None: the env's own).
     """
 
@@ -79,7 +80,7 @@ SCENARIOS: dict[str, Scenario] = {
         Scenario("friction_off", "joint damping and dry friction removed from the plant", friction_scale=0.0),
         Scenario(
             "model_error",
-            "controller's model wrong by up to 30 % (masses, inertias, centres of mass, armature); plant exact",
+            "controller's model wrong by up to 30 % (masses, inertias, centres of mass, armature, friction); plant exact",
             model_error=0.3,
         ),
         Scenario(
