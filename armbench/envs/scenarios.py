@@ -80,7 +80,8 @@ SCENARIOS: dict[str, Scenario] = {
         Scenario("friction_off", "joint damping and dry friction removed from the plant", friction_scale=0.0),
         Scenario(
             "model_error",
-            "controller's model wrong by up to 30 % (masses, inertias, centres of mass, armature, friction); plant exact",
+            "controller's model wrong by up to 30 % (masses, inertias, centres of mass, armature, friction); "
+            "plant exact",
             model_error=0.3,
         ),
         Scenario(
