@@ -66,6 +66,7 @@ def tool_wrench(
     held_joints: Iterable[str] = (),
     frame: str = "world",
     settle_time: float = 0.1,
+    point_contact: bool = False,
 ) -> ToolWrench:
     """Returns the wrench at ``site`` when the site is held still and the given forces are applied.
 
@@ -91,6 +92,9 @@ def tool_wrench(
         frame: name of the body whose frame expresses ``force`` and ``moment`` ("world" for the
             world frame).
         settle_time: simulated time allowed to come to rest, s.
+        point_contact: hold only the site's position (a ``connect``: a point contact that takes
+            no moment, e.g. the tip of a 2R arm, whose two joints cannot balance three wrench
+            components) instead of welding it; the returned moment is then 0.
 
     Returns:
         ``ToolWrench`` with the wrench on the environment, the held joints' forces and the rest
@@ -104,7 +108,7 @@ def tool_wrench(
     if not isinstance(spec, mujoco.MjSpec):
         spec = mujoco.MjSpec.from_file(os.fspath(spec))
     qpos, held_joints = np.asarray(qpos, dtype=float), tuple(held_joints)
-    model = _held_model(spec.copy(), qpos, site, held_joints, frame)
+    model = _held_model(spec.copy(), qpos, site, held_joints, frame, point_contact)
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     data.qfrc_applied[:] = _vector("joint_forces", joint_forces, model.nv)
@@ -115,7 +119,8 @@ def tool_wrench(
     site_jacobian = np.zeros((6, model.nv))
     mujoco.mj_jacSite(model, data, site_jacobian[:3], site_jacobian[3:], model.site(site).id)
     weld_force = _constraint_force(model, data, "statics_weld")
-    on_robot = np.linalg.lstsq(site_jacobian.T, weld_force, rcond=None)[0]
+    rows = 3 if point_contact else 6
+    on_robot = np.r_[np.linalg.lstsq(site_jacobian[:rows].T, weld_force, rcond=None)[0], np.zeros(6 - rows)]
     rotation = data.body(frame).xmat.reshape(3, 3)
     held_forces = {}
     for joint in held_joints:
@@ -154,7 +159,7 @@ def _settle(model: mujoco.MjModel, data: mujoco.MjData, settle_time: float) -> t
 
 
 def _held_model(
-    spec: mujoco.MjSpec, qpos: np.ndarray, site: str, held_joints: tuple[str, ...], frame: str
+    spec: mujoco.MjSpec, qpos: np.ndarray, site: str, held_joints: tuple[str, ...], frame: str, point_contact: bool
 ) -> mujoco.MjModel:
     """Returns the measurement model: ``spec`` (modified) with the site welded, the joints held."""
     reference = spec.compile()
@@ -171,7 +176,7 @@ def _held_model(
     spec.worldbody.add_site(name="statics_anchor", pos=data.site(site).xpos, quat=anchor_quat)
     spec.add_equality(
         name="statics_weld",
-        type=mujoco.mjtEq.mjEQ_WELD,
+        type=mujoco.mjtEq.mjEQ_CONNECT if point_contact else mujoco.mjtEq.mjEQ_WELD,
         objtype=mujoco.mjtObj.mjOBJ_SITE,
         name1=site,
         name2="statics_anchor",
