@@ -172,6 +172,45 @@ def _command_overhead(args: argparse.Namespace) -> int:
     return 0
 
 
+def _command_capability(args: argparse.Namespace) -> int:
+    """Prints the largest force the robot can apply along a direction, checked in MuJoCo."""
+    from armbench.analysis.capability_report import answer
+
+    fixed = {}
+    for pair in args.fix:
+        name, sep, text = pair.partition("=")
+        try:
+            fixed[name] = float(text)
+        except ValueError:
+            raise ValueError(f"--fix {pair!r} must look like NAME=VALUE (e.g. rail=0.3)") from None
+        if not sep or not name:
+            raise ValueError(f"--fix {pair!r} must look like NAME=VALUE (e.g. rail=0.3)")
+    pose = None
+    if args.pose is not None:
+        try:
+            pose = [float(part) for part in args.pose.split(",")]
+        except ValueError:
+            raise ValueError(f"--pose {args.pose!r} must be comma-separated numbers (e.g. 0.25,0.1443376,0)") from None
+    result = answer(args.robot, args.variant, args.direction, args.mode, args.free, args.box, pose, fixed, args.plot)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    label = args.robot + (f"/{args.variant}" if args.variant else "")
+    force = "unbounded" if result["force"] is None else f"{result['force']:.4f} N"
+    print(f"{label}: {force} along {args.direction:g} deg, mode {result['mode']}, "
+          f"pose {result['pose']}, {result['seconds'] * 1e3:.1f} ms ({result['evaluations']} postures)")  # fmt: skip
+    print("  torques: " + ", ".join(f"{k} {v:.4f}" for k, v in result["joint_torques"].items()))
+    print(f"  saturated: {', '.join(result['saturated']) or 'none'}")
+    if result["redundancy"]:
+        print("  redundancy: " + ", ".join(f"{k} {v:.6g}" for k, v in result["redundancy"].items()))
+    if result["verified_force"] is not None:
+        print(f"  MuJoCo (held tool): {result['verified_force']:.4f} N, relative error "
+              f"{result['verification_error']:.1e}")  # fmt: skip
+    if "plot" in result:
+        print(f"polygon written to {result['plot']}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Returns the argument parser of the ``armbench`` command."""
     parser = argparse.ArgumentParser(prog="armbench", description="MuJoCo testbed for robot-arm control.")
@@ -223,6 +262,22 @@ def build_parser() -> argparse.ArgumentParser:
     overhead.add_argument("robots", nargs="*", help="robots to measure (default: all)")
     overhead.add_argument("--steps", type=int, default=5000, help="control steps per measurement")
     overhead.set_defaults(handler=_command_overhead)
+
+    capability = commands.add_parser("capability", help="largest force along a direction (Weihmann 2011), checked in MuJoCo")
+    capability.add_argument("robot", help="parallel_3rrr, roboturb_planar or planar_2r")
+    capability.add_argument("--variant", help="parallel_3rrr: b_actuated, 3rprr or 3rprr_b_actuated")
+    capability.add_argument("--direction", type=float, default=0.0, metavar="DEG",
+                            help="force direction, degrees from the task frame's x axis (default: 0)")  # fmt: skip
+    capability.add_argument("--mode", help="pin the working mode: a-h (3-RRR, or sign patterns like mmm), up/down")
+    capability.add_argument("--free", nargs="+", action="extend", default=[], metavar="WHAT",
+                            help="orientation, position, secondary_force, secondary_moment, or a length (rail, d1..)")  # fmt: skip
+    capability.add_argument("--box", metavar="X0:X1,Y0:Y1", help="position range with --free position, m")
+    capability.add_argument("--pose", metavar="X,Y,THETA", help="task pose (default: the robot's home pose), m, rad")
+    capability.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
+                            help="pin a rail or prismatic length, m (repeatable; default: searched)")  # fmt: skip
+    capability.add_argument("--plot", metavar="FILE.png", help="also write the capability polygon (all directions)")
+    capability.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    capability.set_defaults(handler=_command_capability)
     return parser
 
 

@@ -7,7 +7,7 @@ a continuous, piecewise-smooth function of them (the minimum of a few actuator r
 value), whose maxima sit at kinks or on the box. So:
 
 - one or two variables: an exact scan on a grid (81 points; 25 x 25), then a local polish from the
-  three best grid points (bounded Brent in 1-D, Nelder-Mead in 2-D). The scan is deterministic and
+  three best grid points (bounded Brent in 1-D, Nelder-Mead in 2-D) within one grid spacing. The scan is deterministic and
   sees every peak wider than its spacing (3 mm of rail, 2 degrees of orientation), which a
   stochastic search does not promise;
 - three or more: scipy's differential evolution (Weihmann's own global method, 2011 ch. 5), seeded,
@@ -29,7 +29,7 @@ METHODS = ("auto", "scan", "differential_evolution")
 """The outer-search methods: auto = scan for 1-2 variables, differential evolution beyond."""
 
 _GRID = {1: 81, 2: 25}
-_CANDIDATES = 3
+_MAX_CANDIDATES = 3
 
 
 @dataclass(frozen=True)
@@ -48,7 +48,12 @@ class SearchResult:
 
 
 def maximise(
-    objective: Callable[[np.ndarray], float], bounds: list[tuple[float, float]], method: str = "auto", seed: int = 0
+    objective: Callable[[np.ndarray], float],
+    bounds: list[tuple[float, float]],
+    method: str = "auto",
+    seed: int = 0,
+    points: int | None = None,
+    candidates: int = 3,
 ) -> SearchResult:
     """Returns the global maximum of ``objective`` over the box ``bounds`` (module docstring).
 
@@ -57,6 +62,8 @@ def maximise(
         bounds: (low, high) per variable.
         method: one of ``METHODS``.
         seed: seed of the differential evolution.
+        points: grid points per variable of the scan (default 81 in 1-D, 25 in 2-D, 9 beyond).
+        candidates: how many of the best grid points are polished.
 
     Raises:
         ValueError: for an unknown method.
@@ -69,7 +76,7 @@ def maximise(
         x = np.zeros(0)
         return SearchResult(x, counted(x), counted.calls)
     if method == "scan" or (method == "auto" and dimension <= 2):
-        starts = _scan(counted, bounds)
+        starts = _scan(counted, bounds, points)[:candidates]
     else:
         starts = [_evolve(counted, bounds, seed)]
     best = max((_polish(counted, bounds, x, step) for x, step in starts), key=lambda pair: pair[1])
@@ -92,14 +99,16 @@ class _Counted:
         return 1.0 if value == -math.inf else -value
 
 
-def _scan(counted: _Counted, bounds: list[tuple[float, float]]) -> list[tuple[np.ndarray, np.ndarray]]:
+def _scan(
+    counted: _Counted, bounds: list[tuple[float, float]], points: int | None
+) -> list[tuple[np.ndarray, np.ndarray]]:
     """Returns the best grid points as (x, grid spacing) starts for the polish."""
-    n = _GRID.get(len(bounds), 9)
+    n = points or _GRID.get(len(bounds), 9)
     axes = [np.linspace(low, high, n) for low, high in bounds]
     points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(bounds))
     values = np.array([counted(x) for x in points])
     spacing = np.array([(high - low) / (n - 1) for low, high in bounds])
-    order = np.argsort(-values, kind="stable")[:_CANDIDATES]
+    order = np.argsort(-values, kind="stable")[:_MAX_CANDIDATES]
     return [(points[i], spacing) for i in order if values[i] > -math.inf] or [(points[0], spacing)]
 
 
@@ -122,7 +131,7 @@ def _polish(
     if len(bounds) == 1:
         low = max(bounds[0][0], start[0] - step[0])
         high = min(bounds[0][1], start[0] + step[0])
-        result = minimize_scalar(counted.loss, bounds=(low, high), method="bounded", options={"xatol": 1e-10})
+        result = minimize_scalar(counted.loss, bounds=(low, high), method="bounded", options={"xatol": 1e-9})
         x = np.array([result.x])
     else:
         simplex = np.vstack([start, start + np.diag(np.where(start + step <= [b[1] for b in bounds], step, -step))])

@@ -33,8 +33,10 @@ HELD = (0.0, 0.0)
 # An actuator within this fraction of its range from a limit is reported as saturated (HiGHS puts
 # a vertex on the bound to ~1e-9 of it).
 _SATURATION_TOLERANCE = 1e-7
-# The closed form needs a well-conditioned N^T B; beyond this condition number the LP decides.
-_MAX_CONDITION = 1e8
+# The closed form needs a regular N^T B: |det| over the product of its column norms (1 for
+# orthogonal columns, 0 when singular) must exceed this, else the LP decides. Cheaper than a
+# condition number, and scale-free like one.
+_MIN_HADAMARD_RATIO = 1e-8
 
 
 @dataclass(frozen=True)
@@ -137,7 +139,10 @@ def max_force(
 
 def _ratio_test(actuation: np.ndarray, push: np.ndarray, limits: np.ndarray) -> tuple[float, np.ndarray] | None:
     """Returns (F, u) for u = F h, h = actuation^-1 push; None where the closed form does not apply."""
-    if actuation.shape[0] != actuation.shape[1] or np.linalg.cond(actuation) > _MAX_CONDITION:
+    if actuation.shape[0] != actuation.shape[1]:
+        return None
+    column_norms = np.prod(np.linalg.norm(actuation, axis=0))
+    if column_norms == 0.0 or abs(np.linalg.det(actuation)) < _MIN_HADAMARD_RATIO * column_norms:
         return None
     per_unit = np.linalg.solve(actuation, push)
     scale = np.max(np.abs(per_unit), initial=0.0)

@@ -1,0 +1,131 @@
+"""One capability question, answered and checked: what ``armbench capability`` prints.
+
+The options are the command's (``armbench capability --help``); values arrive as text where the
+command line gives text, and every bad value is a ValueError that names it and lists the valid ones.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from armbench.analysis.capability import POSE_FREEDOMS, CapabilityStudy, planar_direction
+from armbench.analysis.capability_robots import CapabilityRobot, get_capability_robot
+from armbench.analysis.polygon import capability_polygon, plot_polygon
+from armbench.analysis.verification import verify
+from armbench.analysis.wrench_lp import FREE, SecondaryActions
+
+SECONDARY_FREEDOMS = ("secondary_force", "secondary_moment")
+"""The secondary actions ``--free`` can release."""
+
+
+def valid_freedoms(robot: CapabilityRobot) -> list[str]:
+    """Returns what ``--free`` accepts on a robot."""
+    pose = list(POSE_FREEDOMS) if robot.orientation_index is not None else ["position"]
+    secondary = list(SECONDARY_FREEDOMS) if robot.frame.moment_axes else ["secondary_force"]
+    return [*pose, *secondary, *(coordinate.name for coordinate in robot.redundancy)]
+
+
+def parse_box(text: str) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Returns ((x0, x1), (y0, y1)) from "x0:x1,y0:y1", m.
+
+    Raises:
+        ValueError: for any other shape, quoting the text.
+    """
+    try:
+        ranges = tuple(tuple(float(v) for v in part.split(":")) for part in text.split(","))
+    except ValueError:
+        ranges = ()
+    if len(ranges) != 2 or any(len(r) != 2 for r in ranges):
+        raise ValueError(f"--box {text!r} must look like x0:x1,y0:y1 (m), e.g. 0.2:0.3,0.094:0.194")
+    return ranges
+
+
+def answer(
+    robot: str,
+    variant: str | None = None,
+    direction: float = 0.0,
+    mode: str | None = None,
+    free: Sequence[str] = (),
+    box: str | None = None,
+    pose: Sequence[float] | None = None,
+    fixed: dict[str, float] | None = None,
+    plot: str | None = None,
+) -> dict[str, Any]:
+    """Returns the capability, its posture and its MuJoCo check, as one JSON-ready dict.
+
+    Args:
+        robot: robot name; variant: its variant (None for the base model).
+        direction: force direction, degrees from the task frame's x axis.
+        mode: pin the working mode (None: every mode is searched).
+        free: released pose variables and secondary actions (``valid_freedoms``).
+        box: the position box "x0:x1,y0:y1" of a free position, m.
+        pose: the task pose in the robot's task coordinates (None: its home pose).
+        fixed: redundant coordinates pinned at a value (None: all searched).
+        plot: write the capability polygon (every direction, 2 degree steps, same options) here.
+
+    Raises:
+        ValueError: for an unknown robot, variant, mode, freedom or coordinate, or a malformed box.
+    """
+    capability_robot = get_capability_robot(robot, variant)
+    valid = valid_freedoms(capability_robot)
+    unknown = [what for what in free if what not in valid]
+    if unknown:
+        raise ValueError(f"cannot free {unknown[0]!r} on {capability_robot.label}; valid: {', '.join(valid)}")
+    if box is not None and "position" not in free:
+        raise ValueError("--box needs --free position")
+    secondary = SecondaryActions(
+        force=FREE if "secondary_force" in free else (0.0, 0.0),
+        moment=FREE if "secondary_moment" in free else (0.0, 0.0),
+    )
+    options = {
+        "pose": None if pose is None else np.asarray(pose, dtype=float),
+        "modes": None if mode is None else [mode],
+        "free": [what for what in free if what not in SECONDARY_FREEDOMS],
+        "box": None if box is None else parse_box(box),
+        "fixed": fixed or {},
+        "secondary": secondary,
+    }
+    study = CapabilityStudy(capability_robot)
+    start = time.perf_counter()
+    best = study.search(planar_direction(direction), **options)
+    seconds = time.perf_counter() - start
+    check = verify(study, best) if math.isfinite(best.force) else None
+    result = {
+        "robot": robot,
+        "variant": variant,
+        "force": best.force,
+        "direction": direction,
+        "mode": best.mode,
+        "joint_torques": best.actuator_forces,
+        "saturated": list(best.saturated),
+        "configuration": dict(zip(study.statics.joint_names, best.qpos.tolist(), strict=True)),
+        "pose": dict(zip(capability_robot.pose_coordinates, best.pose.tolist(), strict=True)),
+        "redundancy": best.redundancy,
+        "secondary_force": best.secondary_force.tolist(),
+        "secondary_moment": best.secondary_moment.tolist(),
+        "verified_force": None if check is None else check.force,
+        "verification_error": None if check is None else check.relative_error,
+        "by_mode": best.by_mode,
+        "evaluations": best.evaluations,
+        "seconds": seconds,
+    }
+    if plot:
+        polygon = capability_polygon(study, **options)
+        result["plot"] = str(plot_polygon(polygon, plot))
+    return _finite(result)
+
+
+def _finite(value: Any) -> Any:
+    """Returns the value with every non-finite float as None (an unbounded force, an unreachable mode), as JSON has no inf."""
+    if isinstance(value, dict):
+        return {key: _finite(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_finite(item) for item in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
