@@ -65,6 +65,9 @@ class CapabilityRobot:
         posture: (pose, mode, values of the redundant coordinates, shape (len(redundancy),)) -> qpos;
             raises UnreachablePoseError.
         mode_aliases: other accepted names of the modes, alias -> mode.
+        self_motion: the joints to hold when the answer is checked in MuJoCo with the tool welded:
+            those of the self-motion the weld leaves (None: the redundant coordinates' joints, as for
+            a rail or prismatic legs; () when the redundancy is only relative to a position task).
     """
 
     name: str
@@ -78,10 +81,13 @@ class CapabilityRobot:
     redundancy: tuple[Redundancy, ...]
     posture: Callable[[np.ndarray, str, np.ndarray], np.ndarray]
     mode_aliases: dict[str, str]
+    self_motion: tuple[str, ...] | None = None
 
     @property
     def held_joints(self) -> tuple[str, ...]:
         """Returns the joints of the self-motion, held still when the answer is checked in MuJoCo."""
+        if self.self_motion is not None:
+            return self.self_motion
         return tuple(coordinate.joint for coordinate in self.redundancy)
 
     def resolve_mode(self, mode: str) -> str:

@@ -6,9 +6,9 @@ the three prismatic legs. Their number is small (1 to 5), their box is known, an
 a continuous, piecewise-smooth function of them (the minimum of a few actuator ratios, or an LP
 value), whose maxima sit at kinks or on the box. So:
 
-- one or two variables: an exact scan on a grid (81 points; 25 x 25), then a local polish from the
+- one or two variables: an exact scan on a grid (41 points; 25 x 25), then a local polish from the
   three best grid points (bounded Brent in 1-D, Nelder-Mead in 2-D) within one grid spacing. The scan is deterministic and
-  sees every peak wider than its spacing (3 mm of rail, 2 degrees of orientation), which a
+  sees every peak wider than its spacing (6 mm of rail, 4.5 degrees of orientation), which a
   stochastic search does not promise;
 - three or more: scipy's differential evolution (Weihmann's own global method, 2011 ch. 5), seeded,
   then a Nelder-Mead polish. A grid of n^d points would need 25^3 = 15 625 LPs for the 3-RPRR legs.
@@ -28,7 +28,7 @@ from scipy.optimize import differential_evolution, minimize, minimize_scalar
 METHODS = ("auto", "scan", "differential_evolution")
 """The outer-search methods: auto = scan for 1-2 variables, differential evolution beyond."""
 
-_GRID = {1: 81, 2: 25}
+_GRID = {1: 41, 2: 25}
 _MAX_CANDIDATES = 3
 
 
@@ -62,7 +62,7 @@ def maximise(
         bounds: (low, high) per variable.
         method: one of ``METHODS``.
         seed: seed of the differential evolution.
-        points: grid points per variable of the scan (default 81 in 1-D, 25 in 2-D, 9 beyond).
+        points: grid points per variable of the scan (default 41 in 1-D, 25 in 2-D, 9 beyond).
         candidates: how many of the best grid points are polished.
 
     Raises:

@@ -110,7 +110,8 @@ def trajectory_capability(
             previous = None if max_step is None else previous
             continue
         q = robot.posture(pose, mode, result.x)
-        optimum = max_force(study.statics.at(q), study.limits, direction, secondary)
+        # The closed form where it applies: it is the LP's optimum (tests/analysis/test_wrench_lp.py).
+        optimum = max_force(study.statics.at(q), study.limits, direction, secondary, exact_lp=False)
         forces[k], qpos[k], values[k] = optimum.force, q, result.x
         saturated.append(optimum.saturated)
         previous = q

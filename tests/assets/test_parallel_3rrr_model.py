@@ -9,9 +9,11 @@ import pytest
 from armbench.envs.kinematics import parallel_3rrr as kin
 
 FOLDER = Path(__file__).resolve().parents[2] / "armbench" / "assets" / "parallel_3rrr"
-ROBOTS = ["parallel_3rrr.xml", "parallel_3rrr_b_actuated.xml", "parallel_3rprr.xml"]
-SCENES = ["scene.xml", "scene_b_actuated.xml", "scene_3rprr.xml"]
+ROBOTS = ["parallel_3rrr.xml", "parallel_3rrr_b_actuated.xml", "parallel_3rprr.xml", "parallel_3rprr_b_actuated.xml"]
+SCENES = ["scene.xml", "scene_b_actuated.xml", "scene_3rprr.xml", "scene_3rprr_b_actuated.xml"]
 RPRR = "parallel_3rprr.xml"
+RPRR_B = "parallel_3rprr_b_actuated.xml"
+PRISMATIC = (RPRR, RPRR_B)
 
 
 def load(name: str) -> mujoco.MjModel:
@@ -36,7 +38,7 @@ def qpos_for(
     name: str, pose: np.ndarray, mode: str, extension: np.ndarray | None = None
 ) -> np.ndarray:
     """Returns the closing qpos of the model in file `name` (zero extension for the 3-RPRR)."""
-    if name == RPRR:
+    if name in PRISMATIC:
         return kin.qpos_from_pose_3rprr(pose, mode, np.zeros(3) if extension is None else extension)
     return kin.qpos_from_pose(pose, mode)
 
@@ -65,6 +67,7 @@ def bang_bang(model: mujoco.MjModel, duration: float, seed: int) -> np.ndarray:
         ("parallel_3rrr.xml", kin.QPOS_JOINTS),
         ("parallel_3rrr_b_actuated.xml", kin.QPOS_JOINTS),
         (RPRR, kin.QPOS_JOINTS_3RPRR),
+        (RPRR_B, kin.QPOS_JOINTS_3RPRR),
     ],
 )
 def test_joint_order_is_the_one_the_kinematics_module_writes(name, joints):
@@ -82,7 +85,7 @@ def test_mujoco_geometry_matches_the_kinematics_module(name):
     rng = np.random.default_rng(1)
     for mode in kin.MODES:
         pose = kin.HOME_POSE + rng.uniform([-0.03, -0.03, -0.3], [0.03, 0.03, 0.3])
-        extension = rng.uniform(-0.05, 0.05, 3) if name == RPRR else None
+        extension = rng.uniform(-0.05, 0.05, 3) if name in PRISMATIC else None
         data.qpos[:] = qpos_for(name, pose, mode, extension)
         mujoco.mj_kinematics(model, data)
         theta_a = kin.inverse_kinematics(pose, mode, extension).theta_a
@@ -143,6 +146,10 @@ def test_keyframes_close_the_loops_and_sit_in_their_stated_modes(name):
             {"a1": 4.2, "a2": 4.2, "a3": 4.2, "b1": 4.2, "b2": 4.2, "b3": 4.2},
         ),
         (RPRR, {"a1": 4.2, "a2": 4.2, "a3": 4.2, "d1": 20.0, "d2": 20.0, "d3": 20.0}),
+        (
+            RPRR_B,
+            {"a1": 4.2, "a2": 4.2, "a3": 4.2, "d1": 20.0, "d2": 20.0, "d3": 20.0, "b1": 4.2, "b2": 4.2, "b3": 4.2},
+        ),
     ],
 )
 def test_actuators_are_unit_gear_motors_with_the_thesis_limits(name, motors):
@@ -159,9 +166,10 @@ def test_actuators_are_unit_gear_motors_with_the_thesis_limits(name, motors):
         )
 
 
-def test_prismatic_joints_slide_along_the_proximal_link_with_a_0_05_m_stroke():
+@pytest.mark.parametrize("name", PRISMATIC)
+def test_prismatic_joints_slide_along_the_proximal_link_with_a_0_05_m_stroke(name):
     """d_i_joint is a limited slide along link A_iB_i (body x), from 0.15 to 0.25 m from A_i."""
-    model = load(RPRR)
+    model = load(name)
     for i in (1, 2, 3):
         joint = model.joint(f"d{i}_joint")
         assert joint.type[0] == mujoco.mjtJoint.mjJNT_SLIDE, joint.name
@@ -193,6 +201,22 @@ def test_b_actuated_variant_is_the_3rrr_plus_drives_at_b():
         b_dof = variant.joint(f"b{i}_joint").dofadr[0]
         assert variant.dof_armature[b_dof] == base.dof_armature[a_dofs[0]] > 0, f"b{i}"
         assert variant.dof_damping[b_dof] == base.dof_damping[a_dofs[0]] > 0, f"b{i}"
+
+
+def test_3rprr_b_actuated_variant_is_the_3rprr_plus_drives_at_b():
+    """Weihmann §7.1.6: the 3-RPRR's bodies, inertias, sites, closures, keys, options and stops; B gets the A drive."""
+    base, variant = load(RPRR), load(RPRR_B)
+    fields = ["body_pos", "body_quat", "body_mass", "body_inertia", "body_ipos", "jnt_pos", "jnt_range", "site_pos"]
+    for field in [*fields, "eq_data", "eq_solref", "eq_solimp", "key_qpos", "jnt_solref", "jnt_solimp"]:
+        np.testing.assert_array_equal(getattr(variant, field), getattr(base, field), err_msg=field)
+    for attribute in ["timestep", "integrator", "solver", "iterations", "tolerance"]:
+        assert getattr(variant.opt, attribute) == getattr(base.opt, attribute), attribute
+    for i in (1, 2, 3):
+        b_dof, a_dof = variant.joint(f"b{i}_joint").dofadr[0], base.joint(f"a{i}_joint").dofadr[0]
+        assert variant.dof_armature[b_dof] == base.dof_armature[a_dof] > 0, f"b{i}"
+        assert variant.dof_damping[b_dof] == base.dof_damping[a_dof] > 0, f"b{i}"
+        d_dof = base.joint(f"d{i}_joint").dofadr[0]
+        assert variant.dof_armature[d_dof] == base.dof_armature[d_dof], f"d{i}"
 
 
 def test_3rprr_keeps_the_platform_distal_links_and_settings_of_the_3rrr():
@@ -272,9 +296,10 @@ def test_loops_stay_closed_while_the_platform_tracks_a_circle(radius, frequency)
     assert worst < 1e-6, f"loop gap {worst:.2e} m on the circle"
 
 
-def test_prismatic_end_stops_hold_under_full_force():
+@pytest.mark.parametrize("name", PRISMATIC)
+def test_prismatic_end_stops_hold_under_full_force(name):
     """5 s of +-20 N bang-bang on the sliders: they overtravel the 0.05 m stroke by < 1 mm."""
-    model = load(RPRR)
+    model = load(name)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
     sliders = [model.joint(f"d{i}_joint").qposadr[0] for i in (1, 2, 3)]

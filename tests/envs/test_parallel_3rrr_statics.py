@@ -124,6 +124,7 @@ def test_table_7_6_3rprr_pushes_with_56_15_n_and_its_held_sliders_carry_the_requ
         ("parallel_3rrr.xml", False, False),
         ("parallel_3rrr_b_actuated.xml", True, False),
         ("parallel_3rprr.xml", False, True),
+        ("parallel_3rprr_b_actuated.xml", True, True),
     ],
 )
 def test_held_wrench_matches_the_closed_form_leg_statics(name, b_actuated, rprr):
@@ -144,7 +145,7 @@ def test_held_wrench_matches_the_closed_form_leg_statics(name, b_actuated, rprr)
         message = f"{name}, mode {mode}, pose {pose}"
         if rprr:
             qpos = kin.qpos_from_pose_3rprr(pose, mode, extension)
-            ctrl = np.r_[tau_a, np.zeros(3)]
+            ctrl = np.r_[tau_a, np.zeros(3)] if tau_b is None else np.r_[tau_a, np.zeros(3), tau_b]
             held = tool_wrench(FOLDER / name, qpos, ctrl=ctrl, held_joints=SLIDERS)
             np.testing.assert_allclose(
                 [held.held_forces[joint] for joint in SLIDERS],
