@@ -263,14 +263,17 @@ def build_parser() -> argparse.ArgumentParser:
     overhead.add_argument("--steps", type=int, default=5000, help="control steps per measurement")
     overhead.set_defaults(handler=_command_overhead)
 
-    capability = commands.add_parser("capability", help="largest force along a direction (Weihmann 2011), checked in MuJoCo")
+    capability = commands.add_parser(
+        "capability", help="largest force along a direction (Weihmann 2011), checked in MuJoCo"
+    )
     capability.add_argument("robot", help="parallel_3rrr, roboturb_planar or planar_2r")
     capability.add_argument("--variant", help="parallel_3rrr: b_actuated, 3rprr or 3rprr_b_actuated")
     capability.add_argument("--direction", type=float, default=0.0, metavar="DEG",
                             help="force direction, degrees from the task frame's x axis (default: 0)")  # fmt: skip
     capability.add_argument("--mode", help="pin the working mode: a-h (3-RRR, or sign patterns like mmm), up/down")
     capability.add_argument("--free", nargs="+", action="extend", default=[], metavar="WHAT",
-                            help="orientation, position, secondary_force, secondary_moment, or a length (rail, d1..)")  # fmt: skip
+                            help="orientation, position, secondary_force, secondary_moment, or a length "
+                                 "(rail, d1, d2, d3)")  # fmt: skip
     capability.add_argument("--box", metavar="X0:X1,Y0:Y1", help="position range with --free position, m")
     capability.add_argument("--pose", metavar="X,Y,THETA", help="task pose (default: the robot's home pose), m, rad")
     capability.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",

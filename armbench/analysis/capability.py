@@ -27,7 +27,7 @@ import numpy as np
 from armbench.analysis.capability_robots import CapabilityRobot
 from armbench.analysis.posture_statics import StaticsModel
 from armbench.analysis.search import maximise
-from armbench.analysis.wrench_lp import ForceAtPosture, SecondaryActions, max_force
+from armbench.analysis.wrench_lp import HELD_SECONDARY, ForceAtPosture, SecondaryActions, max_force
 from armbench.envs.kinematics import UnreachablePoseError
 
 POSE_FREEDOMS = ("orientation", "position")
@@ -112,7 +112,7 @@ class CapabilityStudy:
         pose: np.ndarray | None = None,
         mode: str | None = None,
         redundancy: Mapping[str, float] | None = None,
-        secondary: SecondaryActions = SecondaryActions(),
+        secondary: SecondaryActions = HELD_SECONDARY,
     ) -> Capability:
         """Returns the capability at one posture: a pose, a mode and the redundant coordinates, by an LP.
 
@@ -136,7 +136,7 @@ class CapabilityStudy:
         free: Iterable[str] = (),
         box: tuple[tuple[float, float], tuple[float, float]] | None = None,
         fixed: Mapping[str, float] | None = None,
-        secondary: SecondaryActions = SecondaryActions(),
+        secondary: SecondaryActions = HELD_SECONDARY,
         method: str = "auto",
     ) -> Capability:
         """Returns the best capability over the modes and the free posture variables.
@@ -200,7 +200,9 @@ class CapabilityStudy:
         coordinates = self.robot.pose_coordinates
         pose = self.robot.home_pose.copy() if pose is None else np.array(pose, dtype=float)
         if pose.shape != (len(coordinates),):
-            raise ValueError(f"pose must give {', '.join(coordinates)} ({len(coordinates)} values), got {pose.tolist()}")
+            raise ValueError(
+                f"pose must give {', '.join(coordinates)} ({len(coordinates)} values), got {pose.tolist()}"
+            )
         return pose
 
     def _redundancy(self, given: Mapping[str, float], required: bool) -> np.ndarray:
@@ -238,7 +240,9 @@ class CapabilityStudy:
             index = robot.orientation_index
             variables.append((("pose", index), (pose[index] - _ORIENTATION_RANGE, pose[index] + _ORIENTATION_RANGE)))
         if "position" in free:
-            ranges = box or tuple((pose[i] - _DEFAULT_BOX_HALF_WIDTH, pose[i] + _DEFAULT_BOX_HALF_WIDTH) for i in (0, 1))
+            ranges = box or tuple(
+                (pose[i] - _DEFAULT_BOX_HALF_WIDTH, pose[i] + _DEFAULT_BOX_HALF_WIDTH) for i in (0, 1)
+            )
             for index, (low, high) in enumerate(ranges):
                 if high < low:
                     raise ValueError(f"box range {low}:{high} is empty")

@@ -59,7 +59,8 @@ def answer(
     """Returns the capability, its posture and its MuJoCo check, as one JSON-ready dict.
 
     Args:
-        robot: robot name; variant: its variant (None for the base model).
+        robot: robot name.
+        variant: its variant (None for the base model).
         direction: force direction, degrees from the task frame's x axis.
         mode: pin the working mode (None: every mode is searched).
         free: released pose variables and secondary actions (``valid_freedoms``).
@@ -121,7 +122,7 @@ def answer(
 
 
 def _finite(value: Any) -> Any:
-    """Returns the value with every non-finite float as None (an unbounded force, an unreachable mode), as JSON has no inf."""
+    """Returns the value with every non-finite float as None (unbounded, unreachable): JSON has no inf."""
     if isinstance(value, dict):
         return {key: _finite(item) for key, item in value.items()}
     if isinstance(value, list):

@@ -45,9 +45,7 @@ class TaskFrame:
     moment_axes: tuple[tuple[float, float, float], ...]
 
     @classmethod
-    def planar(
-        cls, body: str = "world", x_axis: tuple = (1.0, 0.0, 0.0), y_axis: tuple = (0.0, 1.0, 0.0)
-    ) -> TaskFrame:
+    def planar(cls, body: str = "world", x_axis: tuple = (1.0, 0.0, 0.0), y_axis: tuple = (0.0, 1.0, 0.0)) -> TaskFrame:
         """Returns the frame of a planar robot: forces along x_axis, y_axis; the moment about x × y."""
         normal = tuple(float(v) for v in np.cross(x_axis, y_axis))
         return cls(body, (tuple(x_axis), tuple(y_axis)), (normal,))

@@ -7,9 +7,9 @@ a continuous, piecewise-smooth function of them (the minimum of a few actuator r
 value), whose maxima sit at kinks or on the box. So:
 
 - one or two variables: an exact scan on a grid (41 points; 25 x 25), then a local polish from the
-  three best grid points (bounded Brent in 1-D, Nelder-Mead in 2-D) within one grid spacing. The scan is deterministic and
-  sees every peak wider than its spacing (6 mm of rail, 4.5 degrees of orientation), which a
-  stochastic search does not promise;
+  three best grid points (bounded Brent in 1-D, Nelder-Mead in 2-D) within one grid spacing. The
+  scan is deterministic and sees every peak wider than its spacing (6 mm of rail, 4.5 degrees of
+  orientation), which a stochastic search does not promise;
 - three or more: scipy's differential evolution (Weihmann's own global method, 2011 ch. 5), seeded,
   then a Nelder-Mead polish. A grid of n^d points would need 25^3 = 15 625 LPs for the 3-RPRR legs.
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from armbench.analysis.capability import CapabilityStudy
 from armbench.analysis.search import maximise
-from armbench.analysis.wrench_lp import SecondaryActions, max_force
+from armbench.analysis.wrench_lp import HELD_SECONDARY, SecondaryActions, max_force
 from armbench.envs.kinematics import UnreachablePoseError
 
 # Per path point, a scan of the redundant coordinate on 21 points and a polish of the best: the
@@ -62,7 +62,7 @@ def trajectory_capability(
     mode: str,
     speed_limits: np.ndarray | None = None,
     step_time: float | None = None,
-    secondary: SecondaryActions = SecondaryActions(),
+    secondary: SecondaryActions = HELD_SECONDARY,
 ) -> TrajectoryCapability:
     """Returns the capability along a path of task poses in one working mode.
 
@@ -103,7 +103,9 @@ def trajectory_capability(
 
         bounds = ranges
         if previous is not None and max_step is not None:
-            bounds = [_window(c.joint, b, previous, max_step, study) for c, b in zip(robot.redundancy, ranges, strict=True)]
+            bounds = [
+                _window(c.joint, b, previous, max_step, study) for c, b in zip(robot.redundancy, ranges, strict=True)
+            ]
         result = maximise(objective, bounds, points=_POINTS, candidates=1)
         if result.value == -math.inf:
             saturated.append(())

@@ -57,6 +57,10 @@ class SecondaryActions:
         return tuple(self.force) == HELD and tuple(self.moment) == HELD
 
 
+HELD_SECONDARY = SecondaryActions()
+"""Both secondary actions held at zero: Weihmann's plain F_dir."""
+
+
 @dataclass(frozen=True)
 class ForceAtPosture:
     """The optimum at one posture.
@@ -103,7 +107,7 @@ def max_force(
     statics: PostureStatics,
     limits: np.ndarray,
     direction: np.ndarray,
-    secondary: SecondaryActions = SecondaryActions(),
+    secondary: SecondaryActions = HELD_SECONDARY,
     exact_lp: bool = True,
 ) -> ForceAtPosture:
     """Returns the largest force along ``direction`` that the actuators can apply at this posture.

@@ -17,6 +17,7 @@ TABLE_7_4 = {"a": 46.46, "b": 46.46, "c": 33.57, "f": 33.57, "d": 44.77, "e": 44
 
 @pytest.fixture(scope="module")
 def study() -> CapabilityStudy:
+    """The 3-RRR, A actuated."""
     return CapabilityStudy(get_capability_robot("parallel_3rrr"))
 
 
@@ -88,9 +89,12 @@ def test_b_actuated_pushes_86_81_n_along_x_and_90_86_n_along_minus_0_2996_rad():
 
 
 def test_3rprr_at_table_7_7_extensions_with_b_drives_gives_106_1_n_with_the_torque_signs_flipped():
-    """Sec. 7.1.6: 3-RPRR with B actuators, 106.1 N. At Table 7.7's extensions the LP gives 106.10 N with
-    every torque of the opposite sign to the table's (the table's torques push -106.10 N: its signs are
-    inverted, 002_weihmann.md §4.6), and D3 the most loaded slider at 16.38 N (printed 16.05 N)."""
+    """Sec. 7.1.6: 3-RPRR with B actuators, 106.1 N; Table 7.7's torque signs are inverted.
+
+    At Table 7.7's extensions the LP gives 106.10 N with every torque of the opposite sign to the
+    table's (the table's torques push -106.10 N: its signs are inverted, 002_weihmann.md §4.6), and D3
+    the most loaded slider at 16.38 N (printed 16.05 N).
+    """
     study = CapabilityStudy(get_capability_robot("parallel_3rrr", "3rprr_b_actuated"))
     extensions = {"d1": -0.049971552151669, "d2": -0.049999987214071, "d3": 0.016731282670597}
     best = study.at(X, mode="d", redundancy=extensions)
@@ -123,9 +127,12 @@ def test_3rprr_legs_raise_mode_d_to_56_15_n_with_d1_at_its_stroke_end():
 
 
 def test_capability_polygon_in_mode_d_has_the_60_degree_symmetry_of_the_robot():
-    """Fig. 7.5: mode (d), every 2 degrees. The base and the platform are equilateral and the limits
-    symmetric, so turning the robot by 120 degrees and reversing the torques (F -> -F) map it onto
-    itself: F_dir(theta) = F_dir(theta + 60 deg). F_dir(0) = 44.77 N (Table 7.4, mode d)."""
+    """Fig. 7.5: mode (d), every 2 degrees; the polygon repeats every 60 degrees.
+
+    The base and the platform are equilateral and the limits symmetric, so turning the robot by 120
+    degrees and reversing the torques (F -> -F) map it onto itself: F_dir(theta) = F_dir(theta + 60 deg).
+    F_dir(0) = 44.77 N (Table 7.4, mode d).
+    """
     polygon = capability_polygon(CapabilityStudy(get_capability_robot("parallel_3rrr")), modes=["d"])
     np.testing.assert_allclose(polygon.forces[0], 44.77, atol=0.01)
     np.testing.assert_allclose(polygon.forces, np.roll(polygon.forces, 30), rtol=1e-9)

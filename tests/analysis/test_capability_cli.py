@@ -8,6 +8,7 @@ from armbench.cli import main
 
 
 def run_json(capsys, *argv: str) -> dict:
+    """Returns the JSON answer of ``armbench capability ARGV --json``."""
     assert main(["capability", *argv, "--json"]) == 0
     return json.loads(capsys.readouterr().out)
 
@@ -36,11 +37,14 @@ def test_pose_box_and_direction_options(capsys):
     """--pose, --free position with --box, --direction in degrees (the 3-RRR's 60 degree symmetry)."""
     boxed = run_json(capsys, "parallel_3rrr", "--mode", "mmm", "--free", "position", "--box", "0.2:0.3,0.094:0.194")
     assert boxed["force"] == pytest.approx(56.87, abs=0.02) and boxed["pose"]["x"] == pytest.approx(0.2)
-    turned = run_json(capsys, "parallel_3rrr", "--mode", "d", "--direction", "60", "--pose", "0.25,0.14433756729740643,0")
+    turned = run_json(
+        capsys, "parallel_3rrr", "--mode", "d", "--direction", "60", "--pose", "0.25,0.14433756729740643,0"
+    )
     assert turned["force"] == pytest.approx(44.77, abs=0.01)
 
 
 def test_plot_writes_the_polygon(capsys, tmp_path):
+    """--plot writes the polygon PNG and says where."""
     path = tmp_path / "polygon.png"
     assert main(["capability", "parallel_3rrr", "--mode", "d", "--plot", str(path)]) == 0
     assert path.stat().st_size > 10_000 and "polygon written" in capsys.readouterr().out
@@ -52,7 +56,10 @@ def test_plot_writes_the_polygon(capsys, tmp_path):
         (["puma560"], "unknown robot 'puma560' for capability; valid robots: parallel_3rrr, roboturb_planar"),
         (["parallel_3rrr", "--variant", "4rrr"], "unknown variant '4rrr' of parallel_3rrr; valid variants: b_actuated"),
         (["parallel_3rrr", "--mode", "z"], "unknown mode 'z' for parallel_3rrr; valid modes: a, b, c"),
-        (["planar_2r", "--free", "orientation"], "cannot free 'orientation' on planar_2r; valid: position, secondary_force"),
+        (
+            ["planar_2r", "--free", "orientation"],
+            "cannot free 'orientation' on planar_2r; valid: position, secondary_force",
+        ),
         (["roboturb_planar", "--fix", "d1=0"], "unknown coordinate 'd1' to fix on roboturb_planar; valid: rail"),
         (["roboturb_planar", "--fix", "rail"], "--fix 'rail' must look like NAME=VALUE"),
         (["parallel_3rrr", "--free", "position", "--box", "0.2,0.3"], "--box '0.2,0.3' must look like x0:x1,y0:y1"),
@@ -60,6 +67,7 @@ def test_plot_writes_the_polygon(capsys, tmp_path):
     ],
 )
 def test_bad_values_are_one_line_errors_listing_the_valid_ones(capsys, argv, message):
+    """Exit status 2 and one line on stderr that names the bad value and the valid ones."""
     assert main(["capability", *argv]) == 2
     error = capsys.readouterr().err
     assert message in error and error.count("\n") == 1, error

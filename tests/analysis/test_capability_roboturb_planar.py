@@ -18,6 +18,7 @@ IMPLIED_WRIST_LIMIT = {"d": 6.0}
 
 @pytest.fixture(scope="module")
 def study() -> CapabilityStudy:
+    """The PRRR with the limits of eq. 7.62."""
     return CapabilityStudy(get_capability_robot("roboturb_planar"))
 
 
@@ -70,11 +71,13 @@ TABLE_7_16 = [
 
 @pytest.fixture(scope="module")
 def wrist_6() -> CapabilityStudy:
+    """The PRRR with the 6 N m wrist that Tables 7.15/7.16 imply."""
     return CapabilityStudy(get_capability_robot("roboturb_planar"), limits=IMPLIED_WRIST_LIMIT)
 
 
 @pytest.mark.parametrize(
-    "angle, row", [(0.0, row) for row in TABLE_7_15] + [(45.0, row) for row in TABLE_7_16],
+    "angle, row",
+    [(0.0, row) for row in TABLE_7_15] + [(45.0, row) for row in TABLE_7_16],
     ids=[f"7.15_{r[0]}" for r in TABLE_7_15] + [f"7.16_{r[0]}" for r in TABLE_7_16],
 )
 def test_tables_7_15_and_7_16_free_secondary_actions_with_the_implied_6_n_m_wrist(wrist_6, angle, row):
@@ -115,8 +118,10 @@ PATH = np.column_stack([np.full_like(PATH_Y, 0.7), PATH_Y, np.zeros_like(PATH_Y)
 
 @pytest.mark.parametrize("mode, force, bottleneck", [("up", 30.96, 0.145), ("down", 27.32, 0.365)])
 def test_section_7_3_trajectory_capability_per_elbow(study, mode, force, bottleneck):
-    """Sec. 7.3: the pointwise optimum along the path gives 30.96 N at Y = 0.145 m (up), 27.32 N at 0.365 m
-    (down); F_Traj = 30.96 N, elbow-up. A is never saturated (L3864).
+    """Sec. 7.3: F_Traj = 30.96 N, elbow-up, as the pointwise optimum along the path.
+
+    The pointwise optimum gives 30.96 N at Y = 0.145 m (up) and 27.32 N at 0.365 m (down). A is never
+    saturated (L3864).
 
     Those are the thesis's numbers and they need the rail to jump 0.25 m in one step (0.5 m/s), past the
     0.2 m/s of Table 7.19, which the thesis says is respected (L3853): it is not (next test).
@@ -127,13 +132,18 @@ def test_section_7_3_trajectory_capability_per_elbow(study, mode, force, bottlen
     rail = study.statics.actuator_names.index("rail")
     assert all(rail not in saturated for saturated in result.saturated)
     np.testing.assert_allclose(np.nanmax(result.speeds[:, 0]), 0.5, atol=1e-3)  # the 0.3 -> 0.05 m jump
-    best = study.at(X, pose=PATH[result.bottleneck], mode=mode, redundancy={"rail": result.redundancy[result.bottleneck, 0]})
+    best = study.at(
+        X, pose=PATH[result.bottleneck], mode=mode, redundancy={"rail": result.redundancy[result.bottleneck, 0]}
+    )
     assert verify(study, best).relative_error < 1e-3
 
 
 def test_section_7_3_with_the_speed_limits_enforced_f_traj_is_lower(study):
-    """With Table 7.19's limits enforced step by step (0.1 m, 2, 2.5, 2.5 rad per 0.5 s), no joint exceeds
-    its speed, and F_Traj (elbow-up) can only fall below the unrestricted 30.96 N."""
+    """Sec. 7.3 with Table 7.19's speed limits enforced: F_Traj falls below the thesis's 30.96 N.
+
+    Each step may move the joints 0.1 m, 2, 2.5, 2.5 rad (0.5 s); no joint exceeds its speed, and the
+    elbow-up F_Traj is measured at 27.66 N (the rail can no longer jump to 0.05 m at Y = 0.145).
+    """
     result = trajectory_capability(study, PATH, X, "up", speed_limits=kin.JOINT_SPEED_LIMITS, step_time=0.5)
     assert np.all(result.speeds <= kin.JOINT_SPEED_LIMITS * (1 + 1e-9))
     assert 0.0 < result.force < 30.96 - 0.5

@@ -16,14 +16,18 @@ ANALYSIS = Path(__file__).resolve().parents[2] / "armbench" / "analysis"
 
 
 def statics_model(name: str, variant: str | None = None) -> StaticsModel:
+    """Returns the statics of a capability robot's MJCF in its task frame."""
     robot = get_capability_robot(name, variant)
     return StaticsModel(mujoco.MjModel.from_xml_path(str(robot.model_path)), robot.frame)
 
 
 @pytest.mark.parametrize("variant", [None, "b_actuated"])
 def test_lp_forces_reproduce_their_wrench_through_the_closed_form_leg_statics(variant):
-    """The LP's actuator forces, put into parallel_3rrr.statics (each leg's 2x2 moment balance, no MuJoCo),
-    give the LP's wrench: the null-space statics of the MuJoCo tree is the closed chain's."""
+    """The LP's actuator forces, put into the closed-form leg statics, give the LP's wrench.
+
+    parallel_3rrr.statics solves each leg's 2x2 moment balance, no MuJoCo: the null-space statics of the
+    MuJoCo tree is the closed chain's.
+    """
     model = statics_model("parallel_3rrr", variant)
     rng = np.random.default_rng(3)
     for mode in parallel_3rrr.MODES:
@@ -40,19 +44,18 @@ def test_lp_forces_reproduce_their_wrench_through_the_closed_form_leg_statics(va
 
 
 def test_prrr_lp_forces_are_the_transposed_jacobian_of_the_numpy_kinematics():
-    """tau = J^T w with roboturb_planar.jacobian (App. B.4 columns), at random reachable postures."""
+    """Tau = J^T w with roboturb_planar.jacobian (App. B.4 columns), at random reachable postures."""
     model = statics_model("roboturb_planar")
     rng = np.random.default_rng(4)
     for _ in range(20):
         q = np.r_[rng.uniform(0.05, 0.3), rng.uniform(-np.pi, np.pi, 3)]
         optimum = max_force(model.at(q), model.limits, rng.normal(size=2), SecondaryActions(moment=FREE))
-        np.testing.assert_allclose(
-            optimum.actuator_forces, roboturb_planar.jacobian(q).T @ optimum.wrench, atol=1e-7
-        )
+        np.testing.assert_allclose(optimum.actuator_forces, roboturb_planar.jacobian(q).T @ optimum.wrench, atol=1e-7)
 
 
 @pytest.mark.parametrize(
-    "name, variant", [("parallel_3rrr", None), ("parallel_3rrr", "3rprr"), ("roboturb_planar", None), ("planar_2r", None)]
+    "name, variant",
+    [("parallel_3rrr", None), ("parallel_3rrr", "3rprr"), ("roboturb_planar", None), ("planar_2r", None)],
 )
 def test_closed_form_ratio_test_equals_the_lp(name, variant):
     """Where the secondary actions are held, the ratio test's force and forces are HiGHS's, posture by posture."""
