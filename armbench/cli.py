@@ -157,9 +157,13 @@ def _command_replay(args: argparse.Namespace) -> int:
     if args.verify:
         result = replay.verify(log)
         print(f"verify: re-simulated {result.steps_simulated} steps against {result.steps_logged} logged")
+        if not result.complete:
+            print(f"verify: the log is incomplete (cut short); only its {result.steps_logged} logged steps are "
+                  "compared with the re-simulation's first ones")
         for key, value in result.max_abs_difference.items():
             print(f"  max |logged - simulated| {key:<5} {value:.3g}")
-        print("verify: identical" if result.identical else "verify: DIFFERENT")
+        prefix = "" if result.complete else " (the logged prefix)"
+        print(f"verify: identical{prefix}" if result.identical else f"verify: DIFFERENT{prefix}")
         return 0 if result.identical else 1
     return 0
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -11,8 +12,9 @@ import mujoco
 import numpy as np
 
 from armbench.benchmarks.metrics import METRIC_UNITS, episode_metrics
-from armbench.envs.plant import model_from_bytes
 from armbench.record.errors import LogReadError
+from armbench.record.limits import Limits, resolve
+from armbench.record.model import load_model, model_from_mjb
 from armbench.record.reader import RunLog
 from armbench.record.schemas import TOPIC_CONTROLLER as CONTROLLER
 from armbench.record.schemas import TOPIC_PLANT as PLANT
@@ -21,21 +23,61 @@ from armbench.record.schemas import TOPIC_STATE as STATE
 
 
 def settings(log: RunLog) -> dict[str, Any]:
-    """Returns the run's ``armbench`` metadata with the JSON-encoded values decoded (text stays text)."""
+    """Returns the run's ``armbench`` metadata with the JSON-encoded values decoded (text stays text).
+
+    Raises:
+        LogReadError: when a value replay relies on has the wrong type (see ``_SETTING_CHECKS``).
+    """
     decoded: dict[str, Any] = {}
     for key, value in log.run_metadata.items():
         try:
             decoded[key] = json.loads(value)
-        except json.JSONDecodeError:
+        except (ValueError, RecursionError):
             decoded[key] = value
+    for key, (check, expected) in _SETTING_CHECKS.items():
+        if key in decoded and not check(decoded[key]):
+            raise LogReadError(f"{log.path}: the metadata {key!r} is {str(decoded[key])[:100]!r}, not {expected}")
+    units = decoded.get("joint_units")
+    if units is not None and len(units) != len(decoded.get("joints") or units):
+        raise LogReadError(f"{log.path}: the metadata has {len(units)} joint_units for "
+                           f"{len(decoded['joints'])} joints")
     return decoded
+
+
+def _positive(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+
+
+def _strings(value: Any) -> bool:
+    return isinstance(value, list) and all(isinstance(v, str) for v in value)
+
+
+# What replay reads from the run metadata, checked before use: key -> (test, what it must be).
+_SETTING_CHECKS = {
+    "joints": (lambda v: _strings(v) and len(v) > 0, "a non-empty list of joint names"),
+    "joint_units": (lambda v: _strings(v) and set(v) <= {"rad", "m"}, "a list of 'rad' or 'm'"),
+    "camera": (lambda v: v is None or isinstance(v, str), "a camera name or null"),
+    "timestep": (_positive, "a finite time > 0 s"),
+    "control_period": (_positive, "a finite time > 0 s"),
+    "duration": (_positive, "a finite time > 0 s"),
+}
 
 
 def _require(log: RunLog, topic: str) -> dict[str, np.ndarray]:
     """Returns a topic's arrays or raises LogReadError naming the file and the topic."""
     if topic not in log.topics or not len(log.topics[topic].get("t", [])):
         raise LogReadError(f"{log.path}: no messages on {topic}; is this an armbench run log?")
-    return log.topics[topic]
+    arrays = log.topics[topic]
+    t = arrays["t"]
+    if t.ndim != 1 or not np.isfinite(t).all() or np.any(np.diff(t) < 0):
+        raise LogReadError(f"{log.path}: the times t of {topic} are not finite and non-decreasing")
+    for key in _STEP_FIELDS.get(topic, ()):
+        if key not in arrays or arrays[key].ndim != 2 or len(arrays[key]) != len(t):
+            raise LogReadError(f"{log.path}: {topic} has no per-step vector {key!r}")
+    return arrays
+
+
+_STEP_FIELDS = {STATE: ("q", "qd", "tau", "qpos", "qvel"), REFERENCE: ("q_ref",)}
 
 
 def log_metrics(log: RunLog) -> dict[str, float]:
@@ -55,19 +97,13 @@ def log_metrics(log: RunLog) -> dict[str, float]:
     )  # fmt: skip
 
 
-def plant_model(log: RunLog) -> mujoco.MjModel:
-    """Returns the plant the log was recorded with: the exact MJB attachment, else the XML one."""
-    if "model.mjb" in log.attachments:
-        try:
-            return model_from_bytes(log.attachments["model.mjb"])
-        except Exception as error:  # an MJB from another MuJoCo version does not load
-            raise LogReadError(
-                f"{log.path}: the attached binary model does not load with mujoco {mujoco.__version__} "
-                f"({error}); replay it with the MuJoCo version in the log's metadata"
-            ) from error
-    if log.model_xml:
-        return mujoco.MjModel.from_xml_string(log.model_xml)
-    raise LogReadError(f"{log.path}: no model attached")
+def plant_model(log: RunLog, limits: Limits | None = None) -> mujoco.MjModel:
+    """Returns the plant the log was recorded with: the exact MJB attachment, else the XML one.
+
+    Nothing but the log is read: see :mod:`armbench.record.model` (an XML that refers to any file
+    outside the log is refused, and every size is checked against the limits before allocation).
+    """
+    return load_model(log.attachments, source=str(log.path), limits=limits)
 
 
 def summary(log: RunLog) -> str:
@@ -146,6 +182,10 @@ def video(log: RunLog, path: str | Path, fps: int = 30, width: int = 640, height
     model = plant_model(log)
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)
+    if state["qpos"].shape[1] != model.nq or state["qvel"].shape[1] != model.nv:
+        raise LogReadError(f"{log.path}: the logged qpos/qvel do not fit the attached model (nq {model.nq}, "
+                           f"nv {model.nv})")
+    resolve(None).check("max_steps", int((state["t"][-1] - state["t"][0]) * fps) + 1, f"{log.path}: the video's frames")
     data = mujoco.MjData(model)
     frame_times = np.arange(state["t"][0], state["t"][-1] + 1e-12, 1.0 / fps)
     samples = np.searchsorted(state["t"], frame_times).clip(0, len(state["t"]) - 1)
@@ -166,34 +206,112 @@ def video(log: RunLog, path: str | Path, fps: int = 30, width: int = 640, height
 
 @dataclass
 class Verification:
-    """The largest differences between a log and its re-simulation."""
+    """The largest differences between a log and its re-simulation.
+
+    ``complete`` is False for a log cut short (a killed run): then only the steps it holds are compared,
+    and ``identical`` means that this prefix matches the re-simulation's first steps.
+    """
 
     steps_logged: int
     steps_simulated: int
     max_abs_difference: dict[str, float]
+    complete: bool = True
 
     @property
     def identical(self) -> bool:
         """Returns True when the re-simulation reproduced every logged number exactly."""
-        return self.steps_logged == self.steps_simulated and not any(self.max_abs_difference.values())
+        steps_match = (self.steps_logged == self.steps_simulated if self.complete
+                       else self.steps_logged <= self.steps_simulated)  # fmt: skip
+        return steps_match and not any(self.max_abs_difference.values())
 
 
-def verify(log: RunLog) -> Verification:
-    """Re-simulates the run from the attached models and configuration and compares it with the log."""
-    from armbench.benchmarks.episode import RunConfig, run_episode
+def checked_config(log: RunLog, limits: Limits | None = None):
+    """Returns the log's run configuration (``config.json``), checked like user input before it is run.
+
+    Its values must have the right types and be finite and in range, agree with the run metadata, and
+    the episode (duration / control period) must have at most ``limits.max_steps`` steps.
+
+    Raises:
+        LogReadError: naming the bad key and value; LogLimitError for too many steps.
+    """
+    from armbench.benchmarks.episode import RunConfig
+
+    limits = resolve(limits)
+    raw, where = log.config, f"{log.path}: config.json"
+    try:
+        config = RunConfig.from_dict(raw)
+    except (TypeError, ValueError) as error:
+        raise LogReadError(f"{where}: {error}") from error
+    problems = [f"{key} = {str(raw.get(key))[:80]!r} is not {what}" for key, (check, what) in _CONFIG_CHECKS.items()
+                if key in raw and not check(raw[key])]
+    meta = settings(log)
+    for key in ("duration", "timestep", "control_period"):
+        if _positive(raw.get(key)) and key in meta and not math.isclose(raw[key], meta[key], rel_tol=1e-9):
+            problems.append(f"{key} = {raw[key]!r} differs from the metadata's {meta[key]!r}")
+    if problems:
+        raise LogReadError(f"{where}: {'; '.join(problems)}")
+    missing = [key for key in ("duration", "control_period", "joints") if key not in meta]
+    if missing:
+        raise LogReadError(f"{log.path}: the run metadata lacks {missing}; cannot re-simulate")
+    limits.check("max_steps", round(meta["duration"] / meta["control_period"]),
+                 f"{log.path}: the episode to re-simulate (duration / control_period)")
+    return config
+
+
+def _gains(value: Any) -> bool:
+    return isinstance(value, dict) and all(isinstance(k, str) and (_finite(v) or (
+        isinstance(v, list) and all(_finite(x) for x in v))) for k, v in value.items())
+
+
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _task_params(value: Any) -> bool:
+    return isinstance(value, dict) and all(isinstance(k, str) and (_finite(v) or isinstance(v, str) or (
+        isinstance(v, list) and all(_finite(x) for x in v))) for k, v in value.items())
+
+
+_CONFIG_CHECKS = {
+    "robot": (lambda v: isinstance(v, str), "a robot name"),
+    "controller": (lambda v: isinstance(v, str), "a controller name"),
+    "task": (lambda v: isinstance(v, str), "a task name"),
+    "scenario": (lambda v: isinstance(v, str), "a scenario name"),
+    "seed": (lambda v: isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2**63, "an integer in [0, 2^63)"),
+    "gains": (_gains, "a map of gain names to finite numbers or lists of them"),
+    "task_params": (_task_params, "a map of parameter names to finite numbers, lists of them, or text"),
+    "duration": (lambda v: v is None or _positive(v), "null or a finite time > 0 s"),
+    "timestep": (lambda v: v is None or _positive(v), "null or a finite time > 0 s"),
+    "control_period": (lambda v: v is None or _positive(v), "null or a finite time > 0 s"),
+    "initial_noise": (lambda v: _finite(v) and v >= 0, "a finite half-width >= 0"),
+}
+
+
+def verify(log: RunLog, limits: Limits | None = None) -> Verification:
+    """Re-simulates the run from the attached models and configuration and compares it with the log.
+
+    The configuration is checked first (``checked_config``). A log cut short is compared over the steps it
+    holds; the result says so (``complete`` False).
+    """
+    from armbench.benchmarks.episode import run_episode
     from armbench.dynamics import robot_model_for
 
     state = _require(log, STATE)
-    config = RunConfig.from_dict(log.config)
+    config = checked_config(log, limits)
     if "controller_model.mjb" not in log.attachments:
         raise LogReadError(f"{log.path}: no controller model attached; cannot re-simulate")
-    joints = settings(log).get("joints") or []
-    controller_model = robot_model_for(model_from_bytes(log.attachments["controller_model.mjb"]), joints)
-    result = run_episode(config, plant_model=plant_model(log), controller_model=controller_model)
+    joints = settings(log)["joints"]
+    controller_mjb = model_from_mjb(log.attachments["controller_model.mjb"],
+                                    f"{log.path}: the attachment 'controller_model.mjb'", limits)
+    controller_model = robot_model_for(controller_mjb, joints)
+    result = run_episode(config, plant_model=plant_model(log, limits), controller_model=controller_model)
     history = result.history
     n = min(len(state["t"]), result.steps)
     differences: dict[str, Any] = {}
     for key in ("t", "qpos", "qvel", "tau"):
         logged, simulated = state[key][:n], getattr(history, key)[:n]
+        if logged.shape[1:] != simulated.shape[1:]:
+            raise LogReadError(f"{log.path}: the logged {key} has shape {logged.shape[1:]} per step, the "
+                               f"re-simulation {simulated.shape[1:]}; the log does not match its models")
         differences[key] = float(np.max(np.abs(logged - simulated))) if n else 0.0
-    return Verification(len(state["t"]), result.steps, differences)
+    return Verification(len(state["t"]), result.steps, differences, complete=not log.truncated)

@@ -353,7 +353,7 @@ class _Scanner:
     def footer(self, body: bytes, start: int, crc_before: int) -> None:
         c = rec.Cursor(body)
         try:
-            summary_start, summary_offset_start, crc = c.u64(), c.u64(), c.u32()
+            summary_start, _, crc = c.u64(), c.u64(), c.u32()  # the second: summary offset start
             c.end()
         except rec.RecordError as exc:
             raise self.fail(f"the footer at byte {start} cannot be read ({exc})") from exc
