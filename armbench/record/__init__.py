@@ -5,7 +5,8 @@ geometry for Foxglove, the model XML and the run configuration); ``read_log`` re
 numpy arrays, recovering the readable prefix of a run that was killed.
 """
 
-from armbench.record.errors import LogReadError, TruncatedLogWarning
+from armbench.record.errors import LogLimitError, LogReadError, TruncatedLogWarning, UnsafeModelError
+from armbench.record.limits import Limits
 from armbench.record.reader import RunLog, read_log
 from armbench.record.recorder import Recorder
 from armbench.record.schemas import (
@@ -24,9 +25,12 @@ __all__ = [
     "TOPIC_SCENE",
     "TOPIC_STATE",
     "TOPIC_TF",
+    "Limits",
+    "LogLimitError",
     "LogReadError",
     "Recorder",
     "RunLog",
     "TruncatedLogWarning",
+    "UnsafeModelError",
     "read_log",
 ]

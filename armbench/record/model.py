@@ -105,11 +105,12 @@ def check_sizes(sizes: Mapping[str, int], available: int | None, what: str, limi
     for name, value in sizes.items():
         if value < -1:  # -1 means "default" for njmax and nconmax
             raise LogReadError(f"{what} is corrupt: {name} = {value}")
-        if name not in _BYTE_SIZES:
-            limits.check("max_model_elements", value, f"{what} ({name})")
     limits.check("max_model_bytes", sizes["nbuffer"], f"{what} (its buffer, nbuffer)")
     data = sizes["narena"] + 8 * sum(max(sizes.get(n, 0), 0) for n in _DATA_NUMBERS)
     limits.check("max_data_bytes", data, f"{what} (its simulation data: narena + 8 * ({' + '.join(_DATA_NUMBERS)}))")
+    for name, value in sizes.items():
+        if name not in _BYTE_SIZES and name not in _DATA_NUMBERS:
+            limits.check("max_model_elements", value, f"{what} ({name})")
     if available is not None and sizes["nbuffer"] > available:
         raise LogReadError(f"{what} is corrupt: it declares a buffer of {sizes['nbuffer']:,} bytes but holds "
                            f"far fewer")
