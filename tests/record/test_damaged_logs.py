@@ -44,8 +44,10 @@ def _read(tmp_path, data: bytes, name: str = "damaged.mcap", **kwargs):
 
 
 def test_every_record_type_with_any_opcode_bit_flipped_is_reported(tmp_path, log_bytes):
-    """One flipped bit in the opcode of any record (a chunk's made the old reader drop it without a word) is an
-    error naming the file; every record type of the log is tried, each of its 8 bits."""
+    """One flipped bit in the opcode of any record is an error naming the file.
+
+    A chunk's made the old reader drop it without a word. Every record type of the log is tried, each of its 8 bits.
+    """
     seen: dict[int, int] = {}
     for pos, opcode, _ in hostile.records(log_bytes):
         seen[opcode] = seen.get(opcode, 0) + 1
@@ -62,13 +64,18 @@ def test_every_record_type_with_any_opcode_bit_flipped_is_reported(tmp_path, log
 
 def _same(a, b) -> bool:
     """Returns True when two RunLogs hold the same data."""
-    return (a.metadata == b.metadata and a.attachments == b.attachments and a.topics.keys() == b.topics.keys()
-            and all(np.array_equal(a.topics[t][k], b.topics[t][k], equal_nan=True) for t in a.topics for k in a.topics[t]))
+    same_arrays = all(np.array_equal(a.topics[t][k], b.topics[t][k], equal_nan=True)
+                      for t in a.topics for k in a.topics[t])  # fmt: skip
+    return a.metadata == b.metadata and a.attachments == b.attachments and a.topics.keys() == b.topics.keys() and (
+        same_arrays)
 
 
 def test_a_flipped_bit_in_a_chunk_attachment_or_the_summary_is_an_error(tmp_path, log_bytes):
-    """Bits flipped inside the CRC-covered records (chunks, attachments, the whole summary) are errors, unless
-    the bit carried no information (a zstd padding bit: the chunk decompresses to the same, CRC-checked, bytes)."""
+    """Bits flipped inside the CRC-covered records (chunks, attachments, the whole summary) are errors.
+
+    Unless the bit carried no information (a zstd padding bit: the chunk decompresses to the same, CRC-checked,
+    bytes), in which case the log reads back unchanged.
+    """
     full = _read(tmp_path, log_bytes, "full.mcap")[0]
     summary = next(pos for pos, opcode, _ in hostile.records(log_bytes) if opcode == 0x0F)
     targets = [(pos, length) for pos, opcode, length in hostile.records(log_bytes) if opcode in (0x06, 0x09)]
@@ -83,12 +90,16 @@ def test_a_flipped_bit_in_a_chunk_attachment_or_the_summary_is_an_error(tmp_path
 
 
 def test_a_cut_at_any_offset_gives_the_prefix_with_a_warning_or_a_clear_error(tmp_path, log_bytes):
-    """Cut at many offsets (the boundaries +-1 of the first and last records, and 40 others): a readable prefix with a warning, equal to
-    the start of the full log, or a LogReadError when the cut comes before the run's metadata."""
+    """A cut gives the readable prefix with a warning, or a clear error before the run's metadata.
+
+    Cuts at the boundaries +-1 of the first and last records and at 40 other offsets; the prefix equals the start of
+    the full log.
+    """
     full = _read(tmp_path, log_bytes, "full.mcap")[0]
     boundaries = [pos for pos, _, _ in hostile.records(log_bytes)]
     boundaries = boundaries[:12] + boundaries[-12:]  # the run records, the first chunks, the summary
-    cuts = sorted({c for b in boundaries for c in (b - 1, b, b + 1)} | set(range(0, len(log_bytes), len(log_bytes) // 40)))
+    spread = set(range(0, len(log_bytes), len(log_bytes) // 40))
+    cuts = sorted({c for b in boundaries for c in (b - 1, b, b + 1)} | spread)
     cuts = [c for c in cuts if 0 <= c < len(log_bytes)]
     for cut in cuts:
         log, error, categories = _read(tmp_path, log_bytes[:cut])
@@ -111,8 +122,11 @@ def test_a_record_running_past_the_end_of_a_file_with_a_footer_is_corruption(tmp
 
 
 def test_unknown_and_misplaced_records_are_errors(tmp_path, log_bytes):
-    """An unknown opcode, a private one (0x80), a footer in the data section, bytes after the closing magic, and
-    a chunk holding an unknown record: each an error, never skipped."""
+    """Unknown and misplaced records are errors, never skipped.
+
+    An unknown opcode, a private one (0x80), a footer in the data section, bytes after the closing magic, and a
+    chunk holding an unknown record.
+    """
     prefix = hostile.prefix_before_chunks(log_bytes)
     cases = {
         "unknown opcode 0x42": prefix + hostile.record(0x42, b"x" * 10),
@@ -127,8 +141,10 @@ def test_unknown_and_misplaced_records_are_errors(tmp_path, log_bytes):
 
 
 def test_a_compression_bomb_stops_at_the_declared_size(tmp_path, log_bytes):
-    """A chunk that inflates beyond what it declares is corrupt after reading one byte more, and one that
-    declares more than the limit is refused before decompression."""
+    """A compression bomb stops at the declared size; a declared size over the limit is refused before inflating.
+
+    A chunk that inflates beyond what it declares is corrupt after one byte more.
+    """
     prefix = hostile.prefix_before_chunks(log_bytes)
     bomb = b"\0" * (200 * 1024 * 1024)  # 200 MiB of zeros: 6 kB compressed
     _, error, _ = _read(tmp_path, prefix + hostile.chunk(bomb, declared_size=1000))

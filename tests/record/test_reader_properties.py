@@ -60,7 +60,8 @@ def _check(path, data: bytes) -> None:
     assert {w.category for w in caught} <= {TruncatedLogWarning}, [str(w.message) for w in caught]
     if log is not None:
         assert log.truncated == bool(caught)
-        log.config, log.model_xml, log.outcome  # the properties readers use do not raise either
+        assert isinstance(log.config, dict) and isinstance(log.model_xml, str)  # the properties readers use
+        assert log.outcome is None or log.outcome["status"] in ("completed", "interrupted")
     assert all(p == str(path) or p.endswith((".py", ".pyc", ".so")) for p in _opened), _opened
 
 

@@ -18,8 +18,9 @@ from .hostile import patch_mjb_size, write_log
 INCLUDED = '<mujoco><worldbody><body name="from_{}"><geom size="0.1"/></body></worldbody></mujoco>'
 # A tetrahedron as binary STL: 80-byte header, count, then per face a normal and three vertices.
 _V = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+_FACES = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
 STL = b"\0" * 80 + struct.pack("<I", 4) + b"".join(
-    struct.pack("<12fH", 0, 0, 0, *_V[a], *_V[b], *_V[c], 0) for a, b, c in [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)])
+    struct.pack("<12fH", 0, 0, 0, *_V[a], *_V[b], *_V[c], 0) for a, b, c in _FACES)
 
 
 def _references(target: str) -> dict[str, str]:
@@ -48,8 +49,10 @@ def disk_files(tmp_path, monkeypatch):
 @pytest.mark.parametrize("target", ["/etc/passwd", "{tmp}/disk.xml", "disk.xml", "../disk.xml", "./secret.txt",
                                     "{tmp}/absent.xml", "absent.xml", "sub/../disk.xml"])
 def test_a_file_reference_outside_the_log_is_refused_without_looking_at_the_disk(disk_files, kind, target):
-    """Includes and asset files by absolute or relative path are refused, and the refusal reads the same whether
-    the file exists or not: only the reference's own text differs."""
+    """Includes and asset files by absolute or relative path are refused, whether the file exists or not.
+
+    The refusal reads the same in both cases: only the reference's own text differs.
+    """
     target = target.format(tmp=disk_files)
     xml = _references(target)[kind]
     with pytest.raises(UnsafeModelError, match="not an attachment of the log") as info:
@@ -148,8 +151,10 @@ def mjb() -> bytes:
     ("nbuffer", 10**12, "max_model_bytes"),
 ])  # fmt: skip
 def test_a_binary_model_declaring_huge_sizes_is_refused_before_loading(mjb, name, value, limit):
-    """Sizes are read from the MJB header and checked before MuJoCo allocates (it allocated first: 1.6 GB for
-    nuser_body = 1e8 in a 3 kB image); the error names the size, the limit and its variable."""
+    """Sizes are read from the MJB header and checked before MuJoCo allocates; the error names size and limit.
+
+    MuJoCo allocated first: 1.6 GB for nuser_body = 1e8 in a 3 kB image.
+    """
     with pytest.raises(LogLimitError, match=rf"{name}.*{limit} = .*ARMBENCH_LIMIT_{limit.upper()}"):
         model_from_mjb(patch_mjb_size(mjb, name, value), "the attachment")
 
