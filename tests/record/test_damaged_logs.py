@@ -16,18 +16,18 @@ from armbench.record.limits import Limits
 from . import hostile
 from .conftest import record
 
-CHUNK = 8 * 1024  # small chunks, so that a short run has many
+CHUNK = 4 * 1024  # small chunks, so that a short run has many
 
 
 @pytest.fixture(scope="module")
 def log_bytes(tmp_path_factory) -> bytes:
-    """A complete 150-step log in small chunks."""
+    """A complete 60-step log in small chunks."""
     import mujoco
 
     from .conftest import MODEL_XML
 
     path = tmp_path_factory.mktemp("log") / "full.mcap"
-    record(path, mujoco.MjModel.from_xml_string(MODEL_XML), 150, chunk_size=CHUNK)
+    record(path, mujoco.MjModel.from_xml_string(MODEL_XML), 60, chunk_size=CHUNK)
     return path.read_bytes()
 
 
