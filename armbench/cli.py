@@ -11,6 +11,7 @@ if not os.environ.get("DISPLAY"):
 
 import argparse  # noqa: E402
 import json  # noqa: E402
+import math  # noqa: E402
 import signal  # noqa: E402
 import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -36,6 +37,21 @@ def _parse_value(text: str) -> Any:
     except ValueError:
         return text
     return numbers[0] if len(numbers) == 1 else numbers
+
+
+def strict_json(value: Any) -> str:
+    """Returns value as strict JSON: NaN and infinities (a metric that does not exist) become null."""
+
+    def clean(item: Any) -> Any:
+        if isinstance(item, float) and not math.isfinite(item):
+            return None
+        if isinstance(item, dict):
+            return {key: clean(entry) for key, entry in item.items()}
+        if isinstance(item, (list, tuple)):
+            return [clean(entry) for entry in item]
+        return item
+
+    return json.dumps(clean(value), allow_nan=False)
 
 
 def _command_list(args: argparse.Namespace) -> int:
@@ -91,6 +107,7 @@ def _command_gains(args: argparse.Namespace) -> int:
 def _command_run(args: argparse.Namespace) -> int:
     """Runs one episode, optionally logging it, and prints its metrics."""
     from armbench.benchmarks.episode import RunConfig, run_episode
+    from armbench.benchmarks.metrics import format_metrics
 
     config = RunConfig(
         robot=args.robot,
@@ -107,13 +124,12 @@ def _command_run(args: argparse.Namespace) -> int:
     )
     result = run_episode(config, log_path=args.output)
     if args.json:
-        print(json.dumps({"config": config.to_dict(), "metrics": result.metrics, "diverged": result.diverged,
-                          "reason": result.reason, "steps": result.steps, "log": args.output}))  # fmt: skip
+        print(strict_json({"config": config.to_dict(), "metrics": result.metrics, "diverged": result.diverged,
+                           "reason": result.reason, "steps": result.steps, "log": args.output}))  # fmt: skip
         return 0
     print(f"{config.robot} / {config.controller} / {config.task} / {config.scenario} / seed {config.seed}: "
           f"{result.steps} steps" + (f", DIVERGED: {result.reason}" if result.diverged else ""))  # fmt: skip
-    for key, value in result.metrics.items():
-        print(f"  {key:<18} {value:.6g}")
+    print("\n".join(format_metrics(result.metrics)))
     if args.output:
         print(f"log written to {args.output}")
     return 0
@@ -122,14 +138,14 @@ def _command_run(args: argparse.Namespace) -> int:
 def _command_bench(args: argparse.Namespace) -> int:
     """Runs a suite, then writes its markdown report and plots."""
     from armbench.benchmarks.report import write_markdown, write_plots
-    from armbench.benchmarks.runner import read_rows, run_suite
+    from armbench.benchmarks.runner import results_path, run_episodes
     from armbench.benchmarks.suite import load_suite
 
     suite = load_suite(args.suite)
     output = Path(args.output)
-    csv_path = run_suite(suite, output, jobs=args.jobs, log_dir=Path(args.logs) if args.logs else None,
-                         progress=not args.no_progress)  # fmt: skip
-    rows = [row for row in read_rows(csv_path) if row["config_id"] in {e.config.config_id for e in suite.episodes()}]
+    csv_path = results_path(output, suite.name)
+    rows = run_episodes(suite.episodes(), csv_path, jobs=args.jobs, log_dir=Path(args.logs) if args.logs else None,
+                        progress=not args.no_progress, description=f"suite {suite.name}")  # fmt: skip
     report = write_markdown(rows, suite, output / f"{suite.name}.md")
     plots = write_plots(rows, suite, output)
     failed = [row for row in rows if row.get("error")]
@@ -141,6 +157,49 @@ def _command_bench(args: argparse.Namespace) -> int:
         print(f"FAILED {row['robot']} {row['controller']} {row['task']} {row['scenario']} seed {row['seed']}: "
               f"{row['error']}", file=sys.stderr)  # fmt: skip
     return 1 if failed else 0
+
+
+def _command_sweep(args: argparse.Namespace) -> int:
+    """Runs a graded sweep (or a sweep set), writes its CSV and plot, and prints the success fractions."""
+    from armbench.benchmarks.runner import results_path, run_episodes
+    from armbench.benchmarks.sweep import (
+        Sweep,
+        SweepSet,
+        format_summary,
+        load_sweep_set,
+        parse_levels,
+        plot_summary,
+        robustness_scores,
+        summarize,
+    )
+
+    if args.set:
+        sweep_set = load_sweep_set(args.set)
+    else:
+        missing = [flag for flag, value in (("ROBOT", args.robot), ("-c", args.controller), ("-t", args.task),
+                                            ("--vary", args.vary), ("--levels", args.levels)) if not value]  # fmt: skip
+        if missing:
+            raise ValueError(f"sweep needs {', '.join(missing)} (or --set NAME for a sweep set)")
+        if args.seeds < 1:
+            raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
+        sweep = Sweep(args.robot, args.task, tuple(args.controller), args.vary, parse_levels(args.levels),
+                      tuple(range(args.seeds)), args.scenario, args.metric, args.threshold, args.duration)  # fmt: skip
+        sweep_set = SweepSet(sweep.name, (sweep,))
+    output = Path(args.output)
+    summaries = []
+    for sweep in sweep_set.sweeps:
+        rows = run_episodes(sweep.episodes(), results_path(output, sweep.name), jobs=args.jobs,
+                            progress=not args.no_progress, description=sweep.name)  # fmt: skip
+        summary = summarize(sweep, rows)
+        summaries.append(summary)
+        print(format_summary(summary))
+        plot = plot_summary(summary, output / f"{sweep.name}.png")
+        print(f"results: {results_path(output, sweep.name)}, plot: {plot}")
+    if len(summaries) > 1:
+        print(f"robustness scores ({sweep_set.name}: mean success over {len(summaries)} sweeps):")
+        for law, score in sorted(robustness_scores(summaries).items(), key=lambda item: -item[1]):
+            print(f"  {law:<22} {score:.2f}")
+    return 0
 
 
 def _command_replay(args: argparse.Namespace) -> int:
@@ -253,6 +312,23 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--logs", help="also write one MCAP log per episode into this directory")
     bench.add_argument("--no-progress", action="store_true", help="no progress bar")
     bench.set_defaults(handler=_command_bench)
+
+    sweep = commands.add_parser("sweep", help="graded robustness sweep of one scenario parameter, or a sweep set")
+    sweep.add_argument("robot", nargs="?", help="robot name (armbench list)")
+    sweep.add_argument("-c", "--controller", action="append", help="a law to compare (repeatable)")
+    sweep.add_argument("-t", "--task", help="task name")
+    sweep.add_argument("--vary", metavar="KIND.PARAMETER", help="the scenario parameter to vary (armbench list)")
+    sweep.add_argument("--levels", metavar="START:STOP:COUNT", help="its levels, evenly spaced, ends included")
+    sweep.add_argument("--seeds", type=int, default=5, help="seeds per level and law (default: 5)")
+    sweep.add_argument("--scenario", default="nominal", help="the condition the varied parameter adds to")
+    sweep.add_argument("--metric", help="the metric judged (default: the task's headline)")
+    sweep.add_argument("--threshold", type=float, help="success: metric <= threshold (default per metric)")
+    sweep.add_argument("--duration", type=float, help="episode length, s (default: the task's)")
+    sweep.add_argument("--set", help="a shipped sweep set (robustness) or a TOML file: robustness scores")
+    sweep.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1, help="worker processes")
+    sweep.add_argument("--output", default="results", help="results directory (default: results/)")
+    sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sweep.set_defaults(handler=_command_sweep)
 
     replay = commands.add_parser("replay", help="summarise, plot, render or verify a run log")
     replay.add_argument("log", help="an MCAP file written by armbench run")

@@ -34,7 +34,8 @@ def test_run_json_prints_the_metrics(capsys):
     result = json.loads(out)
     assert result["config"]["gains"] == {"kp": [80.0, 15.0]}
     assert result["steps"] == 500 and not result["diverged"]
-    expected_metrics = {"rms_error", "max_error", "final_error", "rms_torque", "peak_torque", "act_time_mean"}
+    expected_metrics = {"rms_error_rad", "max_error_rad", "final_error_rad", "l2_error_rad", "rms_torque_Nm",
+                        "peak_torque_Nm", "overshoot", "settling_time", "act_time_mean"}
     assert expected_metrics <= set(result["metrics"])
 
 
@@ -67,7 +68,8 @@ def test_run_log_replay_plot_video_and_verify(capsys, tmp_path):
                    "-o", str(log))[0] == 0  # fmt: skip
     code, out, _ = run_cli(capsys, "replay", str(log), "--plot", str(plot), "--video", str(video), "--verify")
     assert code == 0
-    expected = ("robot      planar_2r", "controller pd_gravity", "task       circle", "rms_error", "verify: identical")
+    expected = ("robot      planar_2r", "controller pd_gravity", "task       circle", "tool_rms_error_mm",
+                "verify: identical")
     for text in expected:
         assert text in out
     assert plot.stat().st_size > 10_000 and video.stat().st_size > 10_000
@@ -101,16 +103,20 @@ def test_console_script_answers():
     assert result.returncode == 0 and "planar_2r" in result.stdout
 
 
-def test_bench_appends_in_line_with_a_results_file_from_an_older_version(capsys, tmp_path):
-    """A CSV written with fewer columns is rewritten under the current header before rows are appended."""
+def test_bench_moves_a_results_file_of_an_older_version_aside(capsys, tmp_path):
+    """A CSV an earlier armbench wrote (other columns) is moved aside intact, not mixed with the new rows."""
     suite = tmp_path / "tiny.toml"
     suite.write_text(
         'name = "tiny"\nrobots = ["planar_2r"]\ntasks = ["step"]\nduration = 0.2\ncontrollers = [{name = "pd"}]\n'
     )
     output = tmp_path / "results"
     output.mkdir()
-    (output / "tiny.csv").write_text("robot,controller,rms_error,config_id\nplanar_2r,pid,0.5,old\n")
-    assert run_cli(capsys, "bench", "--suite", str(suite), "--output", str(output), "--no-progress")[0] == 0
+    old = "robot,controller,rms_error,config_id\nplanar_2r,pid,0.5,old\n"
+    (output / "tiny.csv").write_text(old)
+    code, _, err = run_cli(capsys, "bench", "--suite", str(suite), "--output", str(output), "--no-progress")
+    assert code == 0
+    (moved,) = output.glob("tiny.*.stale.csv")
+    assert moved.read_text() == old and "moved to" in err
     rows = list(csv.DictReader((output / "tiny.csv").open()))
-    assert [row["controller"] for row in rows] == ["pid", "pd"]
-    assert rows[1]["task"] == "step" and float(rows[1]["rms_error"]) > 0
+    assert [row["controller"] for row in rows] == ["pd"]
+    assert rows[0]["task"] == "step" and float(rows[0]["rms_error_rad"]) > 0

@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 import armbench
+from armbench.benchmarks.episode_record import from_history
 from armbench.benchmarks.loop import ClosedLoop, History
 from armbench.benchmarks.metrics import episode_metrics
 from armbench.controllers import make_controller
@@ -93,12 +94,14 @@ class EpisodeResult:
     """What an episode produced."""
 
     config: RunConfig
-    metrics: dict[str, float]
+    metrics: dict[str, float | list[float]]
     diverged: bool
     reason: str
     steps: int
     history: History
     joint_units: tuple[str, ...] = ()
+    gains: dict[str, Any] = field(default_factory=dict)
+    plant_model: mujoco.MjModel | None = None
 
 
 def versions() -> dict[str, str]:
@@ -166,16 +169,19 @@ def run_episode(
         if recorder is not None:
             recorder.close(status="interrupted", error=f"{type(error).__name__}: {error}")
         raise
-    metrics = episode_metrics(
-        history.t, history.q, history.qd, history.q_ref, history.tau,
-        env.torque_limit, history.act_time, env.control_period, env.joint_speed_limit,
-        history.loop_closure_error,
-    )  # fmt: skip
+    metrics = episode_metrics(from_history(history, env, model))
     summary = {"metrics": metrics, "diverged": loop.diverged, "reason": loop.reason, "steps": loop.steps}
     if recorder is not None:
         recorder.close(summary=summary)
     env.close()
-    return EpisodeResult(config, metrics, loop.diverged, loop.reason, loop.steps, history, env.joint_units)
+    return EpisodeResult(config, metrics, loop.diverged, loop.reason, loop.steps, history, env.joint_units,
+                         resolved_gains(controller), env.model)  # fmt: skip
+
+
+def resolved_gains(controller: Any) -> dict[str, Any]:
+    """Returns the controller's gains as they ran (defaults and overrides resolved), as JSON data."""
+    return {key: _to_json(value) if isinstance(value, (np.ndarray, np.generic)) else value
+            for key, value in dataclasses.asdict(controller).items()}  # fmt: skip
 
 
 def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, model: DynamicsModel):
@@ -185,13 +191,11 @@ def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, mo
     """
     from armbench.record import Recorder
 
-    gains = {key: _to_json(value) if isinstance(value, np.ndarray) else value
-             for key, value in dataclasses.asdict(controller).items()}  # fmt: skip
     metadata = {
         **versions(),
         "robot": config.robot,
         "controller": config.controller,
-        "gains": gains,
+        "gains": resolved_gains(controller),
         "task": config.task,
         "task_params": dict(config.task_params),
         "scenario": config.scenario,

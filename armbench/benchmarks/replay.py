@@ -12,7 +12,9 @@ import mujoco
 import numpy as np
 
 from armbench.benchmarks.episode import RunConfig, run_episode
-from armbench.benchmarks.metrics import METRIC_UNITS, episode_metrics
+from armbench.benchmarks.episode_record import EpisodeRecord, from_arrays
+from armbench.benchmarks.loop import History
+from armbench.benchmarks.metrics import episode_metrics, format_metrics
 from armbench.dynamics import robot_model_for
 from armbench.record.errors import LogReadError
 from armbench.record.limits import Limits, resolve
@@ -82,21 +84,52 @@ def _require(log: RunLog, topic: str) -> dict[str, np.ndarray]:
 _STEP_FIELDS = {STATE: ("q", "qd", "tau", "qpos", "qvel"), REFERENCE: ("q_ref",)}
 
 
-def log_metrics(log: RunLog) -> dict[str, float]:
-    """Returns the episode metrics recomputed from the logged arrays (works on interrupted logs too)."""
+def log_history(log: RunLog) -> History:
+    """Returns the logged samples as an episode History (the prefix both state and reference topics hold)."""
     state, reference = _require(log, STATE), _require(log, REFERENCE)
     n = min(len(state["t"]), len(reference["t"]))
-    act_time = log.topics.get(CONTROLLER, {}).get("act_time")
-    if act_time is None or len(act_time) < n:
-        act_time = np.full(n, np.nan)
-    model = plant_model(log)
-    limit = np.abs(model.actuator_ctrlrange).max(axis=1)
-    period = float(settings(log).get("control_period", np.nan))
-    closure = log.topics.get(PLANT, {}).get("loop_closure_error")
-    return episode_metrics(
-        state["t"][:n], state["q"][:n], state["qd"][:n], reference["q_ref"][:n], state["tau"][:n],
-        limit, act_time[:n], period, loop_closure_error=None if closure is None else closure[:n],
+    controller, plant = log.topics.get(CONTROLLER, {}), log.topics.get(PLANT, {})
+
+    def per_step(arrays: dict[str, np.ndarray], key: str, fill: float) -> np.ndarray:
+        values = arrays.get(key)
+        return values[:n] if values is not None and len(values) >= n else np.full(n, fill)
+
+    signals = {key: value[:n] for key, value in controller.items()
+               if key not in ("t", "act_time") and len(value) >= n}  # fmt: skip
+    return History(
+        t=state["t"][:n], q=state["q"][:n], qd=state["qd"][:n], q_ref=reference["q_ref"][:n],
+        qd_ref=reference.get("qd_ref", np.zeros_like(reference["q_ref"]))[:n],
+        qdd_ref=reference.get("qdd_ref", np.zeros_like(reference["q_ref"]))[:n], tau=state["tau"][:n],
+        clipped=per_step(plant, "clipped", 0.0), qpos=state["qpos"][:n], qvel=state["qvel"][:n],
+        act_time=per_step(controller, "act_time", np.nan),
+        loop_closure_error=per_step(plant, "loop_closure_error", np.nan), signals=signals,
     )  # fmt: skip
+
+
+def log_record(log: RunLog, limits: Limits | None = None) -> EpisodeRecord:
+    """Returns the episode record of a log: its samples, its plant and, if attached, the controller's model."""
+    meta = settings(log)
+    history = log_history(log)
+    plant = plant_model(log, limits)
+    joints = tuple(meta.get("joints") or ())
+    units = tuple(meta.get("joint_units") or ("rad",) * history.q.shape[1])
+    if len(joints) != history.q.shape[1] or len(units) != history.q.shape[1]:
+        raise LogReadError(f"{log.path}: the metadata names {len(joints)} joints, the state has {history.q.shape[1]}")
+    controller_model = None
+    if "controller_model.mjb" in log.attachments and "theta_hat" in history.signals:
+        mjb = model_from_mjb(log.attachments["controller_model.mjb"],
+                             f"{log.path}: the attachment 'controller_model.mjb'", limits)
+        controller_model = robot_model_for(mjb, joints)
+    try:
+        return from_arrays(history, plant, joints, units, float(meta.get("control_period", np.nan)),
+                           str(meta.get("task", "")), meta.get("robot"), controller_model)  # fmt: skip
+    except (KeyError, ValueError) as error:  # a joint or site the attached plant does not have
+        raise LogReadError(f"{log.path}: the log's arrays do not fit its plant: {error}") from error
+
+
+def log_metrics(log: RunLog) -> dict[str, float | list[float]]:
+    """Returns the episode metrics recomputed from the log, as ``armbench run`` computes them (prefix too)."""
+    return episode_metrics(log_record(log))
 
 
 def plant_model(log: RunLog, limits: Limits | None = None) -> mujoco.MjModel:
@@ -127,9 +160,7 @@ def summary(log: RunLog) -> str:
     ]
     if log.truncated:
         lines.append("warning    the file was cut short (no footer); this is the readable prefix")
-    units = {"rad": "joint units", "N m": "N m (N)", "s": "s", "J": "J", "-": ""}
-    for key, value in log_metrics(log).items():
-        lines.append(f"  {key:<18} {value:.6g} {units.get(METRIC_UNITS.get(key, ''), '')}")
+    lines += format_metrics(log_metrics(log))
     return "\n".join(lines)
 
 

@@ -1,8 +1,17 @@
-"""The report of a suite: a markdown table and one plot per robot, from the results CSV."""
+"""The report of a suite: markdown tables with intervals and paired comparisons, and heat maps, from its rows.
+
+Per robot: a tracking table (moving tasks: the RMS joint error of the revolute joints in rad for joint-space
+tasks, the tool's RMS position error in mm for task-space paths), the same for the prismatic joints (m) where
+the robot has them, a set-point table (overshoot, settling time, steady-state error) and the paired comparison
+of every law with the suite's baseline law on the same seeds. Cells with randomness show mean ± the half
+width of the 95 % interval over their seeds; deterministic cells ran once and are marked so.
+"""
 
 from __future__ import annotations
 
 import math
+import warnings
+from collections import defaultdict
 from pathlib import Path
 
 import matplotlib
@@ -11,129 +20,226 @@ matplotlib.use("Agg")  # reports are files; never open a window
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from armbench.benchmarks.comparison import mean_interval, paired_comparison  # noqa: E402
+from armbench.benchmarks.metrics import METRICS  # noqa: E402
 from armbench.benchmarks.suite import Suite  # noqa: E402
-from armbench.envs.tasks import TASKS  # noqa: E402
+from armbench.envs.tasks import TASKS, CartesianPath  # noqa: E402
 
-_TABLE_COLUMNS = [
-    ("rms_error", "RMS error", 1.0),
-    ("max_error", "max error", 1.0),
-    ("final_error", "final error", 1.0),
-    ("rms_torque", "RMS torque", 1.0),
-    ("peak_torque", "peak torque", 1.0),
-    ("saturation_ratio", "saturated", 1.0),
-    ("act_time_mean", "act µs", 1e6),
-]
+SET_POINT_METRICS = (("overshoot", "overshoot %"), ("settling_time", "settling s"),
+                     ("steady_state_error_rad", "steady-state rad"))  # fmt: skip
 
 
-def _number(text: str, scale: float = 1.0) -> str:
-    """Formats a CSV number for the table (blank when absent)."""
-    if text in ("", None):
-        return ""
-    value = float(text) * scale
-    return f"{value:.3g}" if math.isfinite(value) else str(value)
+def headline_metric(task: str, prismatic: bool = False) -> str:
+    """Returns the metric a task's tracking is judged by.
+
+    That is the tool's RMS error in mm on task-space paths, else the RMS joint error (rad for the revolute
+    joints; m for the prismatic ones if ``prismatic``).
+    """
+    if prismatic:
+        return "rms_error_m"
+    cls = TASKS.get(task)
+    return "tool_rms_error_mm" if cls is not None and issubclass(cls, CartesianPath) else "rms_error_rad"
 
 
-def _sort_key(row: dict[str, str]) -> tuple:
-    return (row["robot"], row["scenario"], row["task"], row["label"], int(row["seed"] or 0))
+def _tracking_tasks(tasks: list[str]) -> list[str]:
+    """Returns the tasks whose reference moves (tracking), in registry order: not the pure steps."""
+    return [task for task in tasks if task != "step" and task != "pose_step"]
 
 
-def _pivot(rows: list[dict[str, str]], robot: str, suite: Suite) -> list[str]:
-    """Returns a markdown table of one robot: a row per controller, a column per scenario/task, RMS error."""
-    labels, columns, values = _mean_errors(rows, robot, suite)
-    units = next((row.get("joint_units") for row in rows if row["robot"] == robot and row.get("joint_units")), "rad")
-    units = " and ".join(dict.fromkeys(units.split()))
-    lines = [f"### {robot}", "", f"RMS joint error over the episode, {units}; mean over seeds; **bold** = lowest in "
-             "the column; D = diverged (or missing).", ""]  # fmt: skip
-    lines.append("| controller | " + " | ".join(f"{scenario}<br>{task}" for scenario, task in columns) + " |")
-    lines.append("|---|" + "---|" * len(columns))
-    best = [np.nanargmin(column) if not np.isnan(column).all() else -1 for column in values.T]
-    for i, label in enumerate(labels):
-        cells = []
-        for j, value in enumerate(values[i]):
-            text = "D" if np.isnan(value) else f"{value:.2g}"
-            cells.append(f"**{text}**" if best[j] == i else text)
-        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+def _set_point_tasks(tasks: list[str]) -> list[str]:
+    """Returns the set-point tasks."""
+    return [task for task in tasks if getattr(TASKS.get(task), "set_point", False)]
+
+
+def _value(row: dict[str, str], key: str) -> float:
+    """Returns a row's metric as a float, NaN when absent, diverged or failed."""
+    if row.get("error") or row.get("diverged") == "True" or row.get(key, "") in ("", None):
+        return float("nan")
+    return float(row[key])
+
+
+class _Cells:
+    """The rows of one robot grouped by (label, scenario, task), in the suite's order."""
+
+    def __init__(self, rows: list[dict[str, str]], suite: Suite) -> None:
+        self.groups: dict[tuple[str, str, str], list[dict[str, str]]] = defaultdict(list)
+        for row in rows:
+            self.groups[(row["label"], row["scenario"], row["task"])].append(row)
+        present = {label for label, _, _ in self.groups}
+        self.labels = [entry.label for entry in suite.controllers if entry.label in present]
+        order = {name: i for i, name in enumerate(suite.scenarios)}
+        self.columns = sorted({(scenario, task) for _, scenario, task in self.groups},
+                              key=lambda c: (order.get(c[0], 99), list(TASKS).index(c[1]) if c[1] in TASKS else 99))
+        self.baseline_label = next((entry.label for entry in suite.controllers if entry.name == suite.baseline), None)
+
+    def values(self, label: str, column: tuple[str, str], key: str) -> tuple[np.ndarray, list[int]]:
+        """Returns a cell's metric per seed (NaN where diverged or missing) and the seeds, in seed order."""
+        rows = sorted(self.groups.get((label, *column), []), key=lambda row: int(row["seed"] or 0))
+        return np.array([_value(row, key) for row in rows]), [int(row["seed"] or 0) for row in rows]
+
+
+def _format(value: float) -> str:
+    """Returns a number for a table: 3 significant digits, exponent notation below 0.01."""
+    if not math.isfinite(value):
+        return "–" if math.isnan(value) else str(value)
+    return f"{value:.2e}" if 0 < abs(value) < 0.01 else f"{value:.3g}"
+
+
+def _cell(values: np.ndarray) -> tuple[str, float]:
+    """Returns a table cell (mean ± half width, or D when any seed diverged) and the mean for ranking."""
+    if not len(values):
+        return "", float("nan")
+    if np.isnan(values).any():
+        return f"D ({int(np.isnan(values).sum())}/{len(values)})", float("nan")
+    interval = mean_interval(values)
+    if interval.count == 1:
+        return f"{_format(interval.mean)}¹", interval.mean
+    return f"{_format(interval.mean)} ± {_format(interval.half_width)}", interval.mean
+
+
+def _table(cells: _Cells, columns: list[tuple[str, str, str]], title: str, note: str) -> list[str]:
+    """Returns a markdown table: a row per law, a column per (scenario, task, metric); bold = lowest mean."""
+    if not columns:
+        return []
+    means = np.full((len(cells.labels), len(columns)), np.nan)
+    texts = [["" for _ in columns] for _ in cells.labels]
+    for i, label in enumerate(cells.labels):
+        for j, (scenario, task, key) in enumerate(columns):
+            texts[i][j], means[i, j] = _cell(cells.values(label, (scenario, task), key)[0])
+    header = [f"{scenario}<br>{task}<br>{METRICS[key].unit if key in METRICS else key}" for scenario, task, key in
+              columns]  # fmt: skip
+    lines = [f"#### {title}", "", note, "", "| controller | " + " | ".join(header) + " |",
+             "|---|" + "---|" * len(columns)]  # fmt: skip
+    for j in range(len(columns)):
+        if not np.isnan(means[:, j]).all():
+            best = int(np.nanargmin(means[:, j]))
+            texts[best][j] = f"**{texts[best][j]}**"
+    lines += [f"| {label} | " + " | ".join(texts[i]) + " |" for i, label in enumerate(cells.labels)]
     return lines + [""]
 
 
+def _comparison_table(cells: _Cells, columns: list[tuple[str, str, str]]) -> list[str]:
+    """Returns the paired comparison of every law with the baseline on the tracking columns."""
+    base = cells.baseline_label
+    if base is None or not columns:
+        return []
+    lines = [f"#### Against `{base}`, paired on the same seeds", "",
+             "Geometric mean over the seeds of the law's value / the baseline's, with its 95 % interval when there "
+             "are several seeds, and the win rate (seeds on which the law is better); below 1: better.", "",
+             "| controller | " + " | ".join(f"{s}<br>{t}" for s, t, _ in columns) + " |",
+             "|---|" + "---|" * len(columns)]  # fmt: skip
+    for label in cells.labels:
+        if label == base:
+            continue
+        cells_text = []
+        for scenario, task, key in columns:
+            law, law_seeds = cells.values(label, (scenario, task), key)
+            reference, reference_seeds = cells.values(base, (scenario, task), key)
+            common = sorted(set(law_seeds) & set(reference_seeds))
+            if not common:
+                cells_text.append("")
+                continue
+            law_values = np.array([law[law_seeds.index(seed)] for seed in common])
+            reference_values = np.array([reference[reference_seeds.index(seed)] for seed in common])
+            try:
+                result = paired_comparison(law_values, reference_values)
+            except ValueError:
+                cells_text.append("D")
+                continue
+            if result.count == 1:
+                cells_text.append(f"{_format(result.ratio)}¹")
+            else:
+                cells_text.append(f"{_format(result.ratio)} [{_format(result.ratio_low)}, "
+                                  f"{_format(result.ratio_high)}], wins {result.win_rate:.0%}")  # fmt: skip
+        lines.append(f"| {label} | " + " | ".join(cells_text) + " |")
+    return lines + [""]
+
+
+def robot_tables(rows: list[dict[str, str]], robot: str, suite: Suite) -> list[str]:
+    """Returns the markdown tables of one robot."""
+    robot_rows = [row for row in rows if row["robot"] == robot]
+    if not robot_rows:
+        return []
+    cells = _Cells(robot_rows, suite)
+    tasks = list(dict.fromkeys(task for _, task in cells.columns))
+    tracking = [(s, t, headline_metric(t)) for s, t in cells.columns if t in _tracking_tasks(tasks)]
+    units = next((row.get("joint_units", "") for row in robot_rows if row.get("joint_units")), "").split()
+    lines = [f"### {robot}", ""]
+    lines += _table(cells, tracking, "Tracking", "RMS joint error of the revolute joints (rad) on joint-space "
+                    "tasks, the tool's RMS position error (mm) on task-space paths. Mean ± half the 95 % interval "
+                    "over the seeds; ¹ a deterministic cell (one run); **bold** the lowest mean; D diverged.")
+    if "m" in units:
+        prismatic = [(s, t, "rms_error_m") for s, t in cells.columns if t in _tracking_tasks(tasks)]
+        lines += _table(cells, prismatic, "Prismatic joints", "RMS error of the prismatic joints (the rail), m.")
+    set_points = [(s, t, key) for s, t in cells.columns if t in _set_point_tasks(tasks) for key, _ in
+                  SET_POINT_METRICS]  # fmt: skip
+    lines += _table(cells, set_points, "Set points", "Worst joint's overshoot (% of its step), settling time "
+                    "into 2 % of the step (s; – if a joint never settles) and steady-state error (rad).")
+    lines += _comparison_table(cells, tracking)
+    return lines
+
+
 def write_markdown(rows: list[dict[str, str]], suite: Suite, path: Path) -> Path:
-    """Writes the suite's Markdown report to path and returns path.
-
-    Per robot a controller x (scenario, task) table of RMS errors, then one row per episode with every metric.
-    """
+    """Writes the suite's markdown report to path and returns path."""
+    versions = sorted({(row.get("armbench_version"), row.get("mujoco_version"), row.get("code_hash")) for row in rows})
     lines = [f"# armbench suite `{suite.name}`", "", suite.description, ""]
+    lines += [f"Results of armbench {a}, MuJoCo {m}, code {c}." for a, m, c in versions] + [""]
+    random_cells = [row for row in rows if int(row.get("seed") or 0) > 0]
+    lines += [f"{len(rows)} episodes; cells with randomness ran seeds {list(suite.seeds)}"
+              + ("" if random_cells else " (none in this suite)") + ", deterministic cells the first only.", ""]
     for robot in dict.fromkeys(row["robot"] for row in rows):
-        lines += _pivot(rows, robot, suite)
-    lines += [
-        "## Every episode",
-        "",
-        "Errors in joint units (rad, m for prismatic joints), torques in N m (N), over the whole episode.",
-        "",
-    ]
-    header = ["robot", "scenario", "task", "controller", "seed"] + [title for _, title, _ in _TABLE_COLUMNS]
-    lines += ["| " + " | ".join(header + ["diverged"]) + " |", "|" + "---|" * (len(header) + 1)]
-    for row in sorted(rows, key=_sort_key):
+        lines += robot_tables(rows, robot, suite)
+    lines += _episode_table(rows)
+    Path(path).write_text("\n".join(lines) + "\n")
+    return Path(path)
+
+
+_EPISODE_COLUMNS = [("rms_error_rad", "RMS err rad", 1.0), ("rms_error_m", "RMS err m", 1.0),
+                    ("tool_rms_error_mm", "tool RMS mm", 1.0), ("settling_time", "settling s", 1.0),
+                    ("saturation_ratio", "saturated", 1.0), ("chattering", "chattering 1/s", 1.0),
+                    ("act_time_mean", "act µs", 1e6)]  # fmt: skip
+
+
+def _episode_table(rows: list[dict[str, str]]) -> list[str]:
+    """Returns the table of every episode."""
+    header = ["robot", "scenario", "task", "controller", "seed"] + [title for _, title, _ in _EPISODE_COLUMNS]
+    lines = ["## Every episode", "", "| " + " | ".join(header + ["diverged"]) + " |", "|" + "---|" * (len(header) + 1)]
+    key = lambda row: (row["robot"], row["scenario"], row["task"], row["label"], int(row["seed"] or 0))  # noqa: E731
+    for row in sorted(rows, key=key):
         cells = [row["robot"], row["scenario"], row["task"], row["label"], row["seed"]]
-        cells += [_number(row.get(key, ""), scale) for key, _, scale in _TABLE_COLUMNS]
-        if row.get("error"):
-            status = "error: " + row["error"]
-        elif row.get("diverged") == "True":
-            status = "yes: " + row["reason"]
-        else:
-            status = ""
+        cells += [_format(float(row[k]) * scale) if row.get(k) not in ("", None) else "" for k, _, scale in
+                  _EPISODE_COLUMNS]  # fmt: skip
+        status = ("error: " + row["error"]) if row.get("error") else ("yes: " + row["reason"]
+                                                                        if row.get("diverged") == "True" else "")
         lines.append("| " + " | ".join(cells + [status]) + " |")
-    path.write_text("\n".join(lines) + "\n")
-    return path
-
-
-def _mean_errors(rows: list[dict[str, str]], robot: str, suite: Suite) -> tuple[list[str], list[tuple], np.ndarray]:
-    """Returns one robot's controller labels, (scenario, task) columns and mean RMS errors, in the suite's order.
-
-    The mean RMS error matrix, shape (labels, columns), holds NaN where an episode is missing or diverged.
-    """
-    robot_rows = [row for row in rows if row["robot"] == robot and not row.get("error")]
-    scenario_order, task_order = list(suite.scenarios), list(TASKS)
-    columns = sorted(
-        {(row["scenario"], row["task"]) for row in robot_rows},
-        key=lambda c: (scenario_order.index(c[0]) if c[0] in scenario_order else 99, task_order.index(c[1])),
-    )
-    present = {row["label"] for row in robot_rows}
-    labels = [entry.label for entry in suite.controllers if entry.label in present]
-    values = np.full((len(labels), len(columns)), np.nan)
-    for i, label in enumerate(labels):
-        for j, column in enumerate(columns):
-            errors = [
-                float(r["rms_error"])
-                for r in robot_rows
-                if r["label"] == label
-                and (r["scenario"], r["task"]) == column
-                and r.get("diverged") != "True"
-                and r.get("rms_error")
-            ]
-            if errors:
-                values[i, j] = np.mean(errors)
-    return labels, columns, values
+    return lines + [""]
 
 
 def write_plots(rows: list[dict[str, str]], suite: Suite, output_dir: Path) -> list[Path]:
-    """Writes one heat map per robot: log10 of the RMS error, controllers x (scenario, task), values printed."""
+    """Writes one heat map per robot of the tracking table: log10 of each law's mean over the column's best."""
     paths = []
     for robot in dict.fromkeys(row["robot"] for row in rows if not row.get("error")):
-        labels, columns, values = _mean_errors(rows, robot, suite)
-        if not labels:
+        cells = _Cells([row for row in rows if row["robot"] == robot], suite)
+        tasks = list(dict.fromkeys(task for _, task in cells.columns))
+        columns = [(s, t, headline_metric(t)) for s, t in cells.columns if t in _tracking_tasks(tasks)]
+        if not cells.labels or not columns:
             continue
-        figure, axes = plt.subplots(figsize=(2.0 + 1.05 * len(columns), 1.2 + 0.36 * len(labels)))
-        image = axes.imshow(np.log10(values), cmap="viridis_r", aspect="auto")
-        for (i, j), value in np.ndenumerate(values):
-            text = "D" if np.isnan(value) else f"{value:.1e}"
-            axes.text(j, i, text, ha="center", va="center", fontsize=7, color="white" if np.isnan(value) or
-                      np.log10(value) > np.nanmean(np.log10(values)) else "black")  # fmt: skip
-        axes.set_xticks(range(len(columns)), [f"{task}\n{scenario}" for scenario, task in columns], fontsize=8)
-        axes.set_yticks(range(len(labels)), labels, fontsize=8)
-        figure.colorbar(image, ax=axes, label="log10 RMS joint error")
-        axes.set_title(f"{robot}: suite {suite.name} (D: diverged or missing)", fontsize=10)
+        means = np.array([[_cell(cells.values(label, (s, t), key)[0])[1] for s, t, key in columns]
+                          for label in cells.labels])  # fmt: skip
+        with warnings.catch_warnings():  # an all-diverged column has no best: it stays NaN
+            warnings.simplefilter("ignore", RuntimeWarning)
+            relative = np.log10(means / np.nanmin(means, axis=0))
+        figure, axes = plt.subplots(figsize=(2.0 + 1.05 * len(columns), 1.2 + 0.36 * len(cells.labels)))
+        image = axes.imshow(relative, cmap="viridis_r", aspect="auto")
+        for (i, j), value in np.ndenumerate(means):
+            axes.text(j, i, "D" if np.isnan(value) else f"{value:.1e}", ha="center", va="center", fontsize=7,
+                      color="white" if np.isnan(value) or relative[i, j] > np.nanmean(relative) else "black")
+        axes.set_xticks(range(len(columns)), [f"{t}\n{s}\n{METRICS[k].unit}" for s, t, k in columns], fontsize=8)
+        axes.set_yticks(range(len(cells.labels)), cells.labels, fontsize=8)
+        figure.colorbar(image, ax=axes, label="log10(mean / best in the column)")
+        axes.set_title(f"{robot}: suite {suite.name} (D: diverged)", fontsize=10)
         figure.tight_layout()
-        path = output_dir / f"{suite.name}_{robot}.png"
+        path = Path(output_dir) / f"{suite.name}_{robot}.png"
         figure.savefig(path, dpi=120)
         plt.close(figure)
         paths.append(path)

@@ -1,125 +1,119 @@
-"""Runs a suite: episodes in parallel processes, a progress bar, one CSV row per episode as it finishes.
+"""Runs a list of episodes (a suite's, a sweep's): parallel processes, a progress bar, one CSV row per episode.
 
-Rows are appended and flushed one by one, so an interrupted suite keeps what it finished, and a re-run skips
-the episodes whose configuration (``config_id``) is already in the CSV.
+Each finished episode is appended to the results file at once (see ``armbench.benchmarks.results`` for what
+that file guarantees), so an interrupted run keeps what it finished and a re-run does only the rest. The
+workers watch their parent: if it dies, even by SIGKILL, they exit within a second instead of running on.
 """
 
 from __future__ import annotations
 
-import csv
 import json
+import multiprocessing
+import os
+import signal
+import threading
+import time
 import traceback
 from collections.abc import Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
 
 from armbench.benchmarks.episode import RunConfig, run_episode
-from armbench.benchmarks.metrics import METRIC_UNITS, rms_error_per_joint
-from armbench.benchmarks.suite import Episode, Suite
-
-ID_COLUMNS = ["robot", "controller", "label", "task", "scenario", "seed"]
-COLUMNS = ID_COLUMNS + list(METRIC_UNITS) + ["rms_error_per_joint", "joint_units", "diverged", "reason", "steps",
-                                              "error", "config_id"]  # fmt: skip
+from armbench.benchmarks.results import ID_COLUMNS, ResultsFile, check_name, model_hash, provenance, result_key
+from armbench.benchmarks.suite import Episode
 
 
-def results_path(output_dir: Path, suite: Suite) -> Path:
-    """Returns the CSV path of a suite's results."""
-    return output_dir / f"{suite.name}.csv"
-
-
-def read_rows(path: Path) -> list[dict[str, str]]:
-    """Returns the rows of a results CSV (empty if it does not exist)."""
-    if not path.exists():
-        return []
-    with path.open(newline="") as handle:
-        return list(csv.DictReader(handle))
+def results_path(output_dir: Path, name: str) -> Path:
+    """Returns the CSV path of a suite's or sweep's results (the name must be a plain file name)."""
+    return Path(output_dir) / f"{check_name(name)}.csv"
 
 
 def run_one(config: dict[str, Any], label: str, log_path: str | None) -> dict[str, Any]:
     """Runs one episode in a worker and returns its CSV row; an unexpected error becomes the row's error."""
     run_config = RunConfig.from_dict(config)
     row: dict[str, Any] = {key: config[key] for key in ID_COLUMNS if key in config}
-    row.update(label=label, config_id=run_config.config_id)
+    row.update(label=label, result_key=result_key(run_config.to_dict()), **provenance())
     try:
         result = run_episode(run_config, log_path=log_path)
-    except Exception as error:  # one broken episode must not take the suite down; the row says why
+    except Exception as error:  # one broken episode must not take the run down; the row says why
         row.update(error=f"{type(error).__name__}: {error}", diverged="")
         row["reason"] = traceback.format_exc(limit=-3).strip().splitlines()[-1]
         return row
     row.update(result.metrics, diverged=result.diverged, reason=result.reason, steps=result.steps, error="")
-    if result.steps:
-        history = result.history
-        per_joint = rms_error_per_joint(history.q, history.q_ref)
-        row["rms_error_per_joint"] = json.dumps([float(f"{v:.6g}") for v in per_joint])
-    row["joint_units"] = " ".join(result.joint_units)
+    row.update(joint_units=" ".join(result.joint_units), plant_hash=model_hash(result.plant_model),
+               gains=json.dumps(result.gains, sort_keys=True))  # fmt: skip
     return row
 
 
-def run_suite(
-    suite: Suite, output_dir: Path, jobs: int = 1, log_dir: Path | None = None, progress: bool = True
-) -> Path:
-    """Runs the suite's unfinished episodes and returns the path of the results CSV.
+def run_episodes(
+    episodes: list[Episode],
+    path: Path,
+    jobs: int = 1,
+    log_dir: Path | None = None,
+    progress: bool = True,
+    description: str = "episodes",
+) -> list[dict[str, str]]:
+    """Runs the episodes whose results are not in the file yet and returns the file's rows for all of them.
 
     Args:
-        suite: the suite.
-        output_dir: where ``<suite>.csv`` goes (created if needed).
+        episodes: what to run.
+        path: the results CSV (created, resumed, or moved aside when stale: ``ResultsFile``).
         jobs: worker processes (1 runs in this process).
-        log_dir: if given, each episode is logged to ``<log_dir>/<config_id>.mcap``.
+        log_dir: if given, each episode is logged to ``<log_dir>/<result_key>.mcap``.
         progress: show a progress bar.
+        description: the progress bar's label.
+
+    Raises:
+        ResultsFileError: when another run holds the file, or it is not armbench's.
     """
-    output_dir.mkdir(parents=True, exist_ok=True)
-    path = results_path(output_dir, suite)
-    done = {row["config_id"] for row in read_rows(path) if not row.get("error")}
-    todo = [episode for episode in suite.episodes() if episode.config.config_id not in done]
-    if log_dir is not None:
-        log_dir.mkdir(parents=True, exist_ok=True)
-    _rewrite_for_appending(path)
-    with path.open("a", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
-        if handle.tell() == 0:
-            writer.writeheader()
-        bar = tqdm(total=len(todo), desc=f"suite {suite.name}", unit="episode", disable=not progress)
-        for row in _results(todo, jobs, log_dir):
-            writer.writerow({key: row.get(key, "") for key in COLUMNS})
-            handle.flush()
-            bar.update()
-        bar.close()
-    return path
+    if jobs < 1:
+        raise ValueError(f"jobs must be >= 1, got {jobs}")
+    keyed = [(result_key(episode.config.to_dict()), episode) for episode in episodes]
+    with ResultsFile(path) as results:
+        done = results.done_keys()
+        todo = [(key, episode) for key, episode in keyed if key not in done]
+        if log_dir is not None:
+            log_dir.mkdir(parents=True, exist_ok=True)
+        with tqdm(total=len(todo), desc=description, unit="episode", disable=not progress) as bar:
+            for row in _results(todo, jobs, log_dir):
+                results.append(row)
+                bar.update()
+        latest = {row["result_key"]: row for row in results.rows}
+    return [latest[key] for key, _ in keyed if key in latest]
 
 
-def _rewrite_for_appending(path: Path) -> None:
-    """Rewrites the results CSV, if needed, so that new rows can be appended to it.
-
-    Rows of episodes that raised are dropped (a re-run tries them again), and a CSV written with other
-    columns (an older armbench) is rewritten under the current header, so appended rows line up.
-    """
-    if not path.exists():
-        return
-    with path.open(newline="") as handle:
-        header = next(csv.reader(handle), [])
-    rows = read_rows(path)
-    if header == COLUMNS and not any(row.get("error") for row in rows):
-        return
-    with path.open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=COLUMNS, extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows({key: row.get(key, "") for key in COLUMNS} for row in rows if not row.get("error"))
-
-
-def _results(todo: list[Episode], jobs: int, log_dir: Path | None) -> Iterator[dict[str, Any]]:
+def _results(todo: list[tuple[str, Episode]], jobs: int, log_dir: Path | None) -> Iterator[dict[str, Any]]:
     """Yields the rows of the episodes as they finish."""
-
-    def log_path(episode: Episode) -> str | None:
-        return str(log_dir / f"{episode.config.config_id}.mcap") if log_dir is not None else None
-
+    tasks = [(episode.config.to_dict(), episode.label, str(log_dir / f"{key}.mcap") if log_dir else None)
+             for key, episode in todo]  # fmt: skip
     if jobs <= 1:
-        for episode in todo:
-            yield run_one(episode.config.to_dict(), episode.label, log_path(episode))
+        for task in tasks:
+            yield run_one(*task)
         return
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(run_one, e.config.to_dict(), e.label, log_path(e)) for e in todo]
-        for future in as_completed(futures):
-            yield future.result()
+    pool = multiprocessing.Pool(jobs, initializer=_watch_parent, initargs=(os.getpid(),))
+    try:
+        yield from pool.imap_unordered(_run_task, tasks)
+        pool.close()
+    finally:  # after an error or Ctrl-C the episodes in flight are dropped: their rows would be incomplete
+        pool.terminate()
+        pool.join()
+
+
+def _run_task(task: tuple[dict[str, Any], str, str | None]) -> dict[str, Any]:
+    """Runs ``run_one`` on a (config, label, log path) tuple (the form a process pool passes)."""
+    return run_one(*task)
+
+
+def _watch_parent(parent: int) -> None:
+    """Makes a worker exit when its parent process is gone (polled once a second)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+
+    def watch() -> None:
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()

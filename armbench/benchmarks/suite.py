@@ -6,7 +6,8 @@ description = "..."
 robots = "all"            # or a list of robot names
 tasks = "all"             # "all" = every task the robot supports
 scenarios = ["nominal"]
-seeds = [0]
+seeds = [0, 1, 2, 3, 4]   # cells with randomness run every seed; deterministic cells only the first
+baseline = "pd_gravity"   # the law the others are compared with, pairwise on the same seeds
 controllers = "all"       # or a list of tables:
 
 [[controllers]]
@@ -33,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from armbench.benchmarks.episode import RunConfig
+from armbench.benchmarks.results import check_name
 from armbench.controllers import controller_names, get_controller_class
 from armbench.envs.robots import ROBOTS, get_robot
 from armbench.envs.scenarios import get_scenario
@@ -45,7 +47,8 @@ else:  # pragma: no cover
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 _SUITE_KEYS = {"name", "description", "robots", "tasks", "scenarios", "seeds", "controllers", "task_params",
-               "duration", "scenario_tasks"}  # fmt: skip
+               "duration", "scenario_tasks", "baseline", "initial_noise"}  # fmt: skip
+DEFAULT_SEEDS = (0, 1, 2, 3, 4)
 _CONTROLLER_KEYS = {"name", "label", "description", "gains"}
 
 
@@ -81,17 +84,25 @@ class Suite:
     task_params: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     duration: float | None = None
     scenario_tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    baseline: str | None = None
+    initial_noise: float = 0.0
 
     def episodes(self) -> list[Episode]:
-        """Returns every episode of the cross product, in a stable order."""
+        """Returns every episode of the cross product, in a stable order.
+
+        A cell (robot, task, scenario, controller) runs every seed when something in it is random (the
+        scenario draws noise or a wrong model, or the start is perturbed), else only the first seed: the
+        other seeds would repeat it bit for bit.
+        """
         episodes = []
         for robot in self.robots:
             for task in self.tasks or supported_tasks(robot):
                 for scenario in self.scenarios:
                     if scenario in self.scenario_tasks and task not in self.scenario_tasks[scenario]:
                         continue
+                    seeds = self.seeds if cell_is_random(scenario, self.initial_noise) else self.seeds[:1]
                     for entry in self.controllers:
-                        for seed in self.seeds:
+                        for seed in seeds:
                             config = RunConfig(
                                 robot=robot,
                                 controller=entry.name,
@@ -101,9 +112,15 @@ class Suite:
                                 gains=dict(entry.gains.get(robot, {})),
                                 task_params=dict(self.task_params.get(task, {})),
                                 duration=self.duration,
+                                initial_noise=self.initial_noise,
                             )
                             episodes.append(Episode(config, entry.label))
         return episodes
+
+
+def cell_is_random(scenario: str, initial_noise: float = 0.0) -> bool:
+    """Returns True when episodes of a scenario (and start perturbation) differ from seed to seed."""
+    return initial_noise > 0 or get_scenario(scenario).is_random
 
 
 def supported_tasks(robot: str) -> list[str]:
@@ -160,7 +177,9 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
     scenarios = tuple(raw.get("scenarios", ["nominal"]))
     for scenario in scenarios:
         get_scenario(scenario)
-    seeds = tuple(int(seed) for seed in raw.get("seeds", [0]))
+    seeds = tuple(int(seed) for seed in raw.get("seeds", DEFAULT_SEEDS))
+    if not seeds or any(seed < 0 for seed in seeds):
+        raise ValueError(f"suite key 'seeds' must be a non-empty list of integers >= 0, got {raw.get('seeds')!r}")
     scenario_tasks = {}
     for scenario, names in raw.get("scenario_tasks", {}).items():
         if scenario not in scenarios:
@@ -168,17 +187,28 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
                 f"scenario_tasks names {scenario!r}, which is not in the suite's scenarios {list(scenarios)}"
             )
         scenario_tasks[scenario] = _names(names, f"tasks of scenario {scenario!r}", list(TASKS))
+    controllers = _controller_entries(raw.get("controllers", "all"))
+    baseline = raw.get("baseline", "pd_gravity" if any(e.name == "pd_gravity" for e in controllers) else None)
+    if baseline is not None and baseline not in [entry.name for entry in controllers]:
+        raise ValueError(
+            f"suite baseline {baseline!r} is not one of the suite's controllers {[e.name for e in controllers]}"
+        )
+    initial_noise = float(raw.get("initial_noise", 0.0))
+    if not (initial_noise >= 0 and initial_noise < float("inf")):
+        raise ValueError(f"suite key 'initial_noise' must be a finite number >= 0, got {raw['initial_noise']!r}")
     return Suite(
-        name=str(raw.get("name", default_name)),
+        name=check_name(str(raw.get("name", default_name))),
         description=str(raw.get("description", "")),
         robots=robots,
         tasks=tasks,
         scenarios=scenarios,
         seeds=seeds,
-        controllers=_controller_entries(raw.get("controllers", "all")),
+        controllers=controllers,
         task_params=dict(raw.get("task_params", {})),
         duration=raw.get("duration"),
         scenario_tasks=scenario_tasks,
+        baseline=baseline,
+        initial_noise=initial_noise,
     )
 
 

@@ -10,26 +10,7 @@ import numpy as np
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
 from armbench.controllers.sliding_surface import sliding_reference
-from armbench.dynamics import DynamicsModel
-
-# Floors of the adaptation-gain scale per parameter kind (kg, kg m, kg m^2, kg m^2, N m s/rad, N m): a
-# parameter whose initial estimate is zero (a product of inertia, a frictionless joint) still adapts at a
-# sensible rate.
-_SCALE_FLOORS = {"m": 1e-2, "mc": 1e-3, "I": 1e-4, "armature": 1e-3, "viscous": 1e-2, "coulomb": 1e-2}
-
-
-def _kind(name: str) -> str:
-    """Returns the kind of a parameter named ``<body>.<parameter>`` or ``<joint>.<armature|viscous|coulomb>``."""
-    parameter = name.rsplit(".", 1)[1]
-    for prefix in ("armature", "viscous", "coulomb", "mc", "I"):
-        if parameter.startswith(prefix):
-            return prefix
-    return "m"
-
-
-def _parameter_scale(names: list[str], theta: np.ndarray) -> np.ndarray:
-    """Returns max(|theta_j|, floor of its kind), the natural size of each parameter."""
-    return np.maximum(np.abs(theta), [_SCALE_FLOORS[_kind(name)] for name in names])
+from armbench.dynamics import DynamicsModel, parameter_scale
 
 
 @register_controller("adaptive")
@@ -76,7 +57,7 @@ class SlotineLi:
         self.period = period
         self.theta_initial = model.parameters()
         self.theta_hat = self.theta_initial.copy()
-        scale = _parameter_scale(model.parameter_names(), self.theta_initial)
+        scale = parameter_scale(model.parameter_names(), self.theta_initial)
         self.gamma = self.adaptation_rate * scale**2
         if self.parameter_bound > 0:
             half_width = self.parameter_bound * np.abs(self.theta_initial)

@@ -17,6 +17,7 @@ from armbench.dynamics.friction import DEFAULT_SIGN_WIDTH, JointFriction, smooth
 from armbench.dynamics.loop_closures import LoopClosures
 from armbench.dynamics.perturbation import parameter_error_bound, perturbed_model
 from armbench.dynamics.protocol import DynamicsModel
+from armbench.dynamics.regressor import parameter_scale
 from armbench.dynamics.serial import RobotModel
 
 
@@ -43,6 +44,7 @@ __all__ = [
     "close_loops",
     "parameter_error_bound",
     "perturbed_model",
+    "parameter_scale",
     "perturbed_robot_model_for",
     "robot_model_for",
     "smooth_sign",

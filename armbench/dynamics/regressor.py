@@ -21,6 +21,25 @@ BODY_PARAMETERS = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", 
 # Per joint, after the bodies and the armatures: the viscous coefficients, then the Coulomb levels.
 FRICTION_PARAMETERS = ("viscous", "coulomb")
 
+# Floors of a parameter's natural size per kind (kg, kg m, kg m^2, kg m^2, N m s/rad, N m): a parameter whose
+# value is zero (a product of inertia, a frictionless joint) still has a sensible scale for adaptation rates
+# and relative errors.
+_SCALE_FLOORS = {"m": 1e-2, "mc": 1e-3, "I": 1e-4, "armature": 1e-3, "viscous": 1e-2, "coulomb": 1e-2}
+
+
+def parameter_kind(name: str) -> str:
+    """Returns the kind of a parameter named ``<body>.<parameter>`` or ``<joint>.<armature|viscous|coulomb>``."""
+    parameter = name.rsplit(".", 1)[1]
+    for prefix in ("armature", "viscous", "coulomb", "mc", "I"):
+        if parameter.startswith(prefix):
+            return prefix
+    return "m"
+
+
+def parameter_scale(names: list[str], theta: np.ndarray) -> np.ndarray:
+    """Returns max(|theta_j|, floor of its kind), the natural size of each parameter, shape (p,)."""
+    return np.maximum(np.abs(theta), [_SCALE_FLOORS[parameter_kind(name)] for name in names])
+
 
 # Flat indices of [v]x and of L(w) in their row-major layouts, with the component of v (or w) and the sign
 # that goes there: building them with one fancy assignment is much faster than np.stack on small arrays.

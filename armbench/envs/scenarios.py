@@ -44,6 +44,11 @@ class Scenario:
     control_period: float | None = None
 
     @property
+    def is_random(self) -> bool:
+        """Returns True when the condition draws random numbers (noise, a wrong model), so seeds differ."""
+        return bool(self.position_noise or self.velocity_noise or self.model_error)
+
+    @property
     def changes_plant(self) -> bool:
         """Returns True when the scenario edits the plant's MJCF (payload, friction)."""
         return self.payload_scale != 0.0 or self.friction_scale != 1.0

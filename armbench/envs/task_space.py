@@ -19,12 +19,16 @@ class TaskSpace:
         inverse_path: (x samples, shape (N, m), in time order; q_start, shape (n,)) -> joint
             configurations, shape (N, n), continuous along the path and on the branch (or, for a redundant
             robot, in the null-space neighbourhood) of q_start.
+        tracks_orientation: True when the path tasks prescribe the tool's orientation too (an angle
+            coordinate, or a spatial arm whose inverse kinematics holds the home orientation), so the tool's
+            orientation error is one of the episode's metrics.
     """
 
     coordinates: tuple[str, ...]
     units: tuple[str, ...]
     forward: Callable[[np.ndarray], np.ndarray]
     inverse_path: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    tracks_orientation: bool = False
 
     @property
     def dimension(self) -> int:

@@ -76,6 +76,8 @@ class Task:
 
     name: ClassVar[str]
     description: ClassVar[str]
+    # True when the reference ends at a constant goal, so the response has overshoot, rise and settling times.
+    set_point: ClassVar[bool] = False
     home: np.ndarray
     duration: float = 3.0
 
@@ -129,6 +131,7 @@ class SetPointStep(_PointToPoint):
 
     name: ClassVar[str] = "step"
     description: ClassVar[str] = "set-point step to home + offset at t = 0"
+    set_point: ClassVar[bool] = True
 
 
     def reference(self, t: np.ndarray) -> Reference:
@@ -143,6 +146,7 @@ class QuinticPointToPoint(_PointToPoint):
 
     name: ClassVar[str] = "quintic"
     description: ClassVar[str] = "rest-to-rest quintic polynomial from start to home + offset, then hold"
+    set_point: ClassVar[bool] = True
     move_time: float = 2.0
     hold_time: float = 1.0
     duration: float | None = None  # None: move_time + hold_time
@@ -307,6 +311,7 @@ class CartesianSetPoint(CartesianPath):
 
     name: ClassVar[str] = "pose_step"
     description: ClassVar[str] = "task-space set point: home pose + offset from t = 0 (inverse kinematics)"
+    set_point: ClassVar[bool] = True
     offset: Any = 0.02
 
     def path(self, t: np.ndarray) -> np.ndarray:

@@ -194,7 +194,7 @@ def test_on_the_model_error_scenario_adaptation_beats_a_wrong_computed_torque(ro
 
     def rms(controller, scenario):
         config = RunConfig(robot, controller, "sinusoid", scenario=scenario, duration=15.0)
-        return run_episode(config).metrics["rms_error"]
+        return run_episode(config).metrics["rms_error_rad"]
 
     wrong_computed_torque = rms("computed_torque", "model_error")
     assert wrong_computed_torque > rms("computed_torque", "nominal")

@@ -21,7 +21,7 @@ def test_every_model_based_law_holds_home_on_every_robot(robot, controller):
     """
     result = run_episode(RunConfig(robot, controller, "step", task_params=HOLD_HOME, duration=1.0))
     assert not result.diverged
-    assert result.metrics["max_error"] < 1e-9
+    assert max(result.metrics.get("max_error_rad", 0.0), result.metrics.get("max_error_m", 0.0)) < 1e-9
 
 
 @pytest.mark.parametrize("robot", ["planar_2r", "roboturb_planar"])
@@ -29,7 +29,7 @@ def test_pid_integral_removes_the_gravity_sag_that_pd_keeps(robot):
     """Holding home under gravity, PD keeps a steady error; PID's integral brings it below 1e-3 rad."""
     def final_error(controller):
         result = run_episode(RunConfig(robot, controller, "step", task_params=HOLD_HOME, duration=8.0))
-        return result.metrics["final_error"]
+        return max(result.metrics.get("final_error_rad", 0.0), result.metrics.get("final_error_m", 0.0))
 
     assert final_error("pd") > 1e-2
     assert final_error("pid") < 1e-3

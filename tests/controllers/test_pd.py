@@ -20,7 +20,7 @@ def test_pd_gravity_brings_a_step_to_within_a_milliradian():
     """With exact gravity compensation the set point is reached: |e| < 1e-3 rad at the end of the step."""
     result = run_episode(RunConfig("planar_2r", "pd_gravity", "step"))
     assert not result.diverged
-    assert result.metrics["final_error"] < 1e-3
+    assert result.metrics["final_error_rad"] < 1e-3
 
 
 def test_pd_settles_where_the_spring_balances_gravity():
@@ -36,6 +36,6 @@ def test_pd_settles_where_the_spring_balances_gravity():
 @pytest.mark.parametrize("task", ["quintic", "sinusoid", "circle", "line"])
 def test_gravity_compensation_reduces_the_tracking_error(task):
     """On every path task PD+gravity tracks at least 5x better than PD with the same gains."""
-    pd = run_episode(RunConfig("planar_2r", "pd", task)).metrics["rms_error"]
-    pd_gravity = run_episode(RunConfig("planar_2r", "pd_gravity", task)).metrics["rms_error"]
+    pd = run_episode(RunConfig("planar_2r", "pd", task)).metrics["rms_error_rad"]
+    pd_gravity = run_episode(RunConfig("planar_2r", "pd_gravity", task)).metrics["rms_error_rad"]
     assert pd_gravity < pd / 5

@@ -41,7 +41,7 @@ def test_computed_torque_with_the_exact_reduced_model_tracks_a_platform_circle()
     """The reduced model, drive damping included, is exact: RMS error < 1e-4 rad on the plant as it is."""
     result = run_episode(RunConfig("parallel_3rrr", "computed_torque", "circle"))
     assert not result.diverged
-    assert result.metrics["rms_error"] < 1e-4
+    assert result.metrics["rms_error_rad"] < 1e-4
     assert result.metrics["max_loop_closure_error"] < 1e-5
 
 

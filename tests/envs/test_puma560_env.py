@@ -36,10 +36,14 @@ def test_pd_gravity_with_friction_stops_inside_the_coulomb_dead_band():
 @pytest.mark.parametrize("controller", controller_names())
 @pytest.mark.parametrize("task", list(TASKS))
 def test_every_controller_runs_every_task_on_the_puma(controller, task):
-    """Half a second of each law on each task: no divergence, finite metrics."""
+    """Half a second of each law on each task: no divergence, finite metrics.
+
+    The settling time is NaN when a joint has not settled by the end, which half a second may not allow.
+    """
     result = run_episode(RunConfig("puma560", controller, task, duration=0.5))
     assert not result.diverged, result.reason
-    assert result.steps == 500 and all(np.isfinite(list(result.metrics.values())))
+    values = [value for key, value in result.metrics.items() if key != "settling_time"]
+    assert result.steps == 500 and all(np.isfinite(np.hstack(values)))
 
 
 @pytest.mark.parametrize("task", ["circle", "line"])

@@ -35,6 +35,7 @@ PARALLEL_3RRR = RobotSpec(
         units=("m", "m", "rad"),
         forward=_platform_pose,
         inverse_path=_inverse_path,
+        tracks_orientation=True,
     ),
     task_defaults={
         "step": {"offset": [0.15, 0.15, 0.15]},

@@ -40,6 +40,7 @@ PUMA560 = RobotSpec(
         units=("m", "m", "m"),
         forward=_position,
         inverse_path=_inverse_path,
+        tracks_orientation=True,
     ),
     task_defaults={
         "step": {"offset": [0.15, -0.2, 0.3, 0.5, 0.5, 0.5]},

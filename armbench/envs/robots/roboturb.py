@@ -55,6 +55,7 @@ ROBOTURB_PLANAR = RobotSpec(
         units=("m", "m", "rad"),
         forward=planar.forward_kinematics,
         inverse_path=_planar_inverse_path,
+        tracks_orientation=True,
     ),
     task_defaults={
         "step": {"offset": [0.04, 0.2, -0.3, 0.3]},
@@ -84,6 +85,7 @@ ROBOTURB = RobotSpec(
         units=("m", "m", "m"),
         forward=_spatial_position,
         inverse_path=_spatial_inverse_path,
+        tracks_orientation=True,
     ),
     task_defaults={
         "step": {"offset": [0.04, 0.3, 0.2, -0.3, 0.4, 0.3, 0.4]},
