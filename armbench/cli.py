@@ -43,7 +43,7 @@ def _command_list(args: argparse.Namespace) -> int:
     from armbench.benchmarks.suite import suite_names, supported_tasks
     from armbench.controllers import controller_names, gain_names, get_controller_class
     from armbench.envs.robots import ROBOTS
-    from armbench.envs.scenarios import SCENARIOS
+    from armbench.envs.scenarios import KINDS, SCENARIOS
     from armbench.envs.tasks import TASKS, task_parameters
 
     print("robots:")
@@ -58,9 +58,14 @@ def _command_list(args: argparse.Namespace) -> int:
     print("tasks:")
     for name, cls in TASKS.items():
         print(f"  {name:<16} {cls.description} (parameters: {', '.join(task_parameters(cls))})")
-    print("scenarios:")
+    print("scenarios (combine with '+'; a kind takes parameters, e.g. model_error(size=0.5)+delay(periods=2)):")
     for scenario in SCENARIOS.values():
         print(f"  {scenario.name:<16} {scenario.description}")
+    for kind in KINDS.values():
+        print(f"  {kind.name}({', '.join(kind.parameters)}){' (random)' if kind.random else ''}")
+        for name, info in kind.parameters.items():
+            default = f"default {info.default!r}"
+            print(f"      {name:<14} {info.unit:<24} {info.range_text:<12} {default:<15} {info.description}")
     print("suites:")
     for name in suite_names():
         print(f"  {name}")

@@ -97,8 +97,8 @@ class ClosedLoop:
         self.env = env
         self.controller = controller
         self.recorder = recorder
-        # The controller saw noisy readings: then the log keeps them next to the true state.
-        self._log_measured = bool(env.scenario.position_noise or env.scenario.velocity_noise)
+        # The controller saw noisy or quantised readings: then the log keeps them next to the true state.
+        self._log_measured = env.scenario.changes_measurement
 
     def reset(self, seed: int | None = None) -> None:
         """Resets the env (seeded) and empties the history."""
@@ -166,5 +166,6 @@ class ClosedLoop:
         )  # fmt: skip
 
 
-# Robot-specific info entries worth logging when present (joint speed limits, closed chains).
-_LOGGED_INFO = ("speed_limit_exceeded", "platform_pose", "loop_closure_error")
+# Robot- and scenario-specific info entries worth logging when present (joint speed limits, closed chains, the
+# actuator force of a lagging drive).
+_LOGGED_INFO = ("speed_limit_exceeded", "platform_pose", "loop_closure_error", "actuator_force")

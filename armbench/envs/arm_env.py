@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+from collections import deque
 from collections.abc import Mapping
 from typing import Any
 
@@ -16,7 +17,7 @@ from armbench.dynamics import DynamicsModel, LoopClosures, close_loops, robot_mo
 from armbench.envs.plant import build_plant_spec
 from armbench.envs.robot_spec import RobotSpec
 from armbench.envs.robots import get_robot
-from armbench.envs.scenarios import PRISMATIC_NOISE_RATIO, Scenario, get_scenario
+from armbench.envs.scenarios import PRISMATIC_NOISE_RATIO, STANDARD_GRAVITY, Scenario, get_scenario
 from armbench.envs.tasks import Reference, Task, make_task
 
 # MuJoCo's own divergence checks (|value| > 1e10 or NaN). Automatic reset is disabled in the plant
@@ -52,24 +53,26 @@ class ArmEnv(MujocoEnv):
     ## Description
     The plant is a validated MJCF model of one of armbench's robots (``armbench list`` shows them), driven
     by torque (or force) motors in physical units. Each episode follows the reference of a *task* (set-point
-    step, quintic point-to-point, joint sinusoid, task-space set point, circle or line) on a plant condition given by a
-    *scenario* (nominal, payload, sensor noise, ...). The env is the plant only: the controller is yours,
-    or one of ``armbench.controllers``.
+    step, quintic point-to-point, joint sinusoid, task-space set point, circle or line) on a plant condition
+    given by a *scenario* (nominal, payload, sensor noise, delay, ...; see Plant Conditions). The env is the
+    plant only: the controller is yours, or one of ``armbench.controllers``.
 
     ## Action Space
     ``Box(low=-tau_max, high=tau_max, shape=(n,), float64)``: the generalized force on each controlled joint,
     N m (N for a prismatic joint), in the order of ``RobotSpec.joints``; the bounds are the actuators' real
     limits (``ctrlrange``). Out-of-range values are clipped and counted (``info["clipped"]``); a non-finite
     value raises ``ValueError``. The action is held constant over the control period (zero-order hold).
+    The torque the actuators are commanded (``data.ctrl``, the ``tau`` of ``armbench.benchmarks.loop``) is the
+    action after the scenario's delay and torque noise, clipped; ``info["clipped"]`` counts the joints clipped.
 
     ## Observation Space
     ``Dict`` of float64 arrays of shape (n,), in joint units (rad, rad/s, rad/s^2; m for prismatic joints):
-    ``q`` and ``qd`` (measured: the scenario may add noise), ``q_ref``, ``qd_ref`` and ``qdd_ref`` (the task's
-    reference at the current time). Passive joints of closed chains are not observed.
+    ``q`` and ``qd`` (measured: the scenario may add noise and quantise q), ``q_ref``, ``qd_ref`` and
+    ``qdd_ref`` (the task's reference at the current time). Passive joints of closed chains are not observed.
 
     ## Rewards
     ``reward = -(w_tracking * |q_ref - q|^2 + w_effort * |tau / tau_max|^2)`` with the true q and the
-    applied (clipped) torque; defaults ``w_tracking = 1`` (1/rad^2) and ``w_effort = 1e-3``. Both terms are
+    commanded (clipped) torque; defaults ``w_tracking = 1`` (1/rad^2) and ``w_effort = 1e-3``. Both terms are
     in ``info`` as ``reward_tracking`` and ``reward_effort``.
 
     ## Starting State
@@ -79,6 +82,32 @@ class ArmEnv(MujocoEnv):
     Robots whose source gives joint speed limits (``RobotSpec.joint_speed_limits``) count the joints above
     their limit after each step in ``info["speed_limit_exceeded"]`` (and ``..._total``); the limit is not
     enforced, as on a robot whose drives only report an overspeed.
+
+    ## Plant Conditions
+    A scenario (``armbench.envs.scenarios``; ``armbench list`` shows every kind, parameter, unit and default)
+    acts here; a condition that is off costs nothing per step. Random draws come from the seeded
+    ``np_random`` in a fixed order (start perturbation and disturbance direction at reset; torque noise in
+    ``step``, sensor noise in the observation), so equal seeds give identical episodes.
+    - ``payload``, ``friction``, ``actuator_lag``: edit the plant's MJCF (``armbench.envs.plant``).
+    - ``delay(periods=k)``: the action of step i is applied at step i + k (a FIFO); during the first k periods
+      the first action is applied, as if the controller had been holding the start before t = 0 (zero torque
+      would drop the arm under gravity, a start transient that is not the delay's effect).
+    - ``torque_noise(std=s)``: Gaussian noise of standard deviation s * tau_max per joint, drawn once per
+      control period (held with the torque), added after the delay and before clipping.
+    - ``actuator_lag(time_constant=T)``: MuJoCo's actuator dynamics (``filter`` under RK4), integrated in the
+      physics steps: the actuator force f follows the commanded torque u by df/dt = (u - f) / T. The command
+      is still what ``data.ctrl`` and the loop's ``tau`` hold; the force is ``info["actuator_force"]`` at
+      the returned instant (0 at reset). The first command sets f, as the delay's first periods do.
+    - ``disturbance(force=F, start=t0, duration=d)``: a force of F rated-payload weights
+      (``RobotSpec.payload.mass`` x 9.80665 N) at the tool site, through ``xfrc_applied`` of the tool's body
+      with the moment of its offset, on during the physics steps that begin in [t0, t0 + d) (rounded to the
+      timestep). Its direction is drawn at reset, uniform over the directions the tool can move in at the
+      start (the plane of motion for a planar robot); ``disturbance_force`` holds the vector, N, world frame.
+    - ``sensor_noise``, ``quantization(counts=N)``: the measured q, qd get Gaussian noise, then q is rounded
+      to the nearest multiple of 2 pi / N rad (a prismatic joint: 0.1 m per rad, so 2 pi 0.1 / N m); qd is not
+      quantised. ``true_state`` gives the plant's q, qd.
+    - ``sampling(period=T)``: the control period (unless the ``control_period`` argument is given).
+    - ``model_error`` changes the controller's model only (``armbench.benchmarks.episode``).
 
     ## Episode End
     - Termination: the simulation diverged (non-finite state or a MuJoCo bad-qacc/qpos/qvel warning);
@@ -152,6 +181,7 @@ class ArmEnv(MujocoEnv):
             camera_name=self.robot.camera if render_mode != "human" else None,
         )
         self._bind_joints()
+        self._bind_scenario()
         self.initial_noise = float(initial_noise)
         self._reward_weights = (float(reward_tracking_weight), float(reward_effort_weight))
         home = self._home_configuration()
@@ -212,6 +242,26 @@ class ArmEnv(MujocoEnv):
         self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
         self._closures = LoopClosures(model) if model.neq else None
 
+    def _bind_scenario(self) -> None:
+        """Prepares the scenario's actuator-side effects; each is None (nothing to do per step) when off."""
+        scenario, model = self.scenario, self.model
+        self._delay_line = deque() if scenario.delay_periods else None
+        self._torque_noise_std = scenario.torque_noise * self._torque_limit if scenario.torque_noise else None
+        self._actuator_gain = None
+        if scenario.actuator_lag:
+            filters = (mujoco.mjtDyn.mjDYN_FILTER, mujoco.mjtDyn.mjDYN_FILTEREXACT)
+            if model.na != model.nu or not np.isin(model.actuator_dyntype, filters).all():
+                raise ValueError(f"scenario {scenario.name!r} needs actuator dynamics the plant model lacks")
+            self._actuator_gain = model.actuator_gainprm[:, 0].copy()
+        self._disturbance_window = None
+        self.disturbance_force = np.zeros(3)
+        if scenario.disturbance_force:
+            timestep = model.opt.timestep
+            start, end = scenario.disturbance_start, scenario.disturbance_start + scenario.disturbance_duration
+            self._disturbance_window = (int(round(start / timestep)), int(round(end / timestep)))
+            self._disturbance_magnitude = scenario.disturbance_force * self.robot.payload.mass * STANDARD_GRAVITY
+            self._tool_body = int(model.site_bodyid[self._site_id])
+
     def _home_configuration(self) -> np.ndarray:
         """Returns the controlled joints' positions in the home keyframe, shape (n,)."""
         key = self.model.key(self.robot.home_key)
@@ -229,6 +279,8 @@ class ArmEnv(MujocoEnv):
             qpos = close_loops(self.model, self.joint_names, start, qpos)  # the passive joints, home's mode
         qpos[self.qpos_index] = start
         self.set_state(qpos, np.zeros(self.model.nv))
+        if self._disturbance_window is not None:
+            self.disturbance_force = self._disturbance_magnitude * self._disturbance_direction()
         self._step_index = 0
         self._clipped_total = 0
         return self._get_obs()
@@ -249,11 +301,19 @@ class ArmEnv(MujocoEnv):
             raise ValueError(f"action must have shape ({self.n_joints},), got {tau.shape}")
         if not np.isfinite(tau).all():
             raise ValueError(f"action must be finite, got {tau.tolist()} (joints {list(self.robot.joints)})")
-        applied = self.clip_action(tau)
-        clipped = int(np.count_nonzero(applied != tau))
+        command = tau if self._delay_line is None else self._delayed(tau)
+        if self._torque_noise_std is not None:
+            command = command + self._torque_noise_std * self.np_random.standard_normal(self.n_joints)
+        applied = self.clip_action(command)
+        clipped = int(np.count_nonzero(applied != command))
         self._clipped_total += clipped
         self.data.ctrl[:] = applied
-        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        if self._actuator_gain is not None and self._step_index == 0:
+            self.data.act[:] = applied  # the drive was holding the first command before t = 0 (see the manual)
+        if self._disturbance_window is None:
+            mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        else:
+            self._simulate_disturbed()
         # mj_step leaves the poses (site_xpos, ...) at the state before its last integration; refresh them
         # so info and the task-space quantities belong to the returned state.
         mujoco.mj_kinematics(self.model, self.data)
@@ -273,6 +333,57 @@ class ArmEnv(MujocoEnv):
         if self.render_mode == "human":
             self.render()
         return self._get_obs(), reward, diverged, truncated, info
+
+    def _delayed(self, tau: np.ndarray) -> np.ndarray:
+        """Returns the command of ``delay_periods`` steps ago (the first command during the first periods)."""
+        line = self._delay_line
+        if self._step_index == 0:
+            line.clear()
+            line.extend([tau.copy()] * self.scenario.delay_periods)
+        line.append(tau.copy())  # copied: the caller may reuse its array
+        return line.popleft()
+
+    def _disturbance_direction(self) -> np.ndarray:
+        """Returns a seeded random unit vector, uniform over the directions the tool can move in at the start.
+
+        That is the range of the tool's translational Jacobian (all of space for a spatial arm, the plane of
+        motion for a planar one), so the whole force acts on the joints on every robot.
+        """
+        jacobian = np.zeros((3, self.model.nv))
+        mujoco.mj_jacSite(self.model, self.data, jacobian, None, self._site_id)
+        basis, singular, _ = np.linalg.svd(jacobian)
+        rank = int(np.count_nonzero(singular > 1e-9 * singular[0])) if singular[0] > 0 else 3
+        direction = basis[:, :rank] @ self.np_random.standard_normal(rank)
+        return direction / np.linalg.norm(direction)
+
+    def _simulate_disturbed(self) -> None:
+        """Runs the control period's physics steps with the disturbance on in the steps of its window.
+
+        ``xfrc_applied`` acts at the tool body's centre of mass; the force at the tool site adds the moment
+        (p_site - p_com) x F, refreshed at every physics step the force is on (the site moves). Until the
+        window ends, ``xfrc_applied`` keeps the wrench of the last physics step.
+        """
+        model, data = self.model, self.data
+        first = self._step_index * self.frame_skip
+        last = first + self.frame_skip
+        on, off = self._disturbance_window
+        begin, end = max(first, on), min(last, off)
+        if begin >= end:
+            mujoco.mj_step(model, data, nstep=self.frame_skip)
+            return
+        if begin > first:
+            mujoco.mj_step(model, data, nstep=begin - first)
+        wrench = data.xfrc_applied[self._tool_body]
+        force = self.disturbance_force
+        for _ in range(end - begin):
+            mujoco.mj_kinematics(model, data)  # mj_step leaves the poses one step behind the state
+            wrench[:3] = force
+            wrench[3:] = np.cross(data.site_xpos[self._site_id] - data.xipos[self._tool_body], force)
+            mujoco.mj_step(model, data)
+        if end == off:  # the window is over; inside it, the last step's wrench stays visible in xfrc_applied
+            wrench[:] = 0.0
+        if last > end:
+            mujoco.mj_step(model, data, nstep=last - end)
 
     def _diverged(self) -> bool:
         """Returns True when the state is non-finite or MuJoCo flagged bad accelerations or state."""
@@ -314,6 +425,8 @@ class ArmEnv(MujocoEnv):
             info["loop_closure_error"] = self._closures.gap(self.data)
         if self.robot.platform_pose is not None:
             info["platform_pose"] = self.robot.platform_pose(self.data.qpos)
+        if self._actuator_gain is not None:
+            info["actuator_force"] = self._actuator_gain * self.data.act
         return info
 
     # -- conveniences for controllers, runners and recorders ----------------------------------------

@@ -44,6 +44,29 @@ def scale_joint_friction(spec: mujoco.MjSpec, factor: float) -> None:
         joint.frictionloss = factor * joint.frictionloss
 
 
+def add_actuator_lag(spec: mujoco.MjSpec, time_constant: float) -> None:
+    """Gives every actuator a first-order torque response: force = act, d act / dt = (ctrl - act) / time_constant.
+
+    The filter is MuJoCo's own actuator dynamics, so the lag is integrated inside the physics steps, by the
+    plant's integrator: ``filter`` under RK4, which integrates it like the rest of the state, and
+    ``filterexact`` (the closed-form update) under the Euler and implicit integrators. Measured with MuJoCo
+    4.1, ``filterexact`` under RK4 is only first-order accurate (0.019 error on a unit step at h / tau = 0.1,
+    where ``filter`` under RK4 has 3e-7).
+
+    Raises:
+        ValueError: for an actuator that is not a plain motor (fixed gain, no bias, no dynamics yet).
+    """
+    rk4 = spec.option.integrator == mujoco.mjtIntegrator.mjINT_RK4
+    dyntype = mujoco.mjtDyn.mjDYN_FILTER if rk4 else mujoco.mjtDyn.mjDYN_FILTEREXACT
+    for actuator in spec.actuators:
+        plain = (actuator.dyntype == mujoco.mjtDyn.mjDYN_NONE and actuator.gaintype == mujoco.mjtGain.mjGAIN_FIXED
+                 and actuator.biastype == mujoco.mjtBias.mjBIAS_NONE)  # fmt: skip
+        if not plain:
+            raise ValueError(f"actuator {actuator.name!r} is not a plain motor: cannot add a torque lag to it")
+        actuator.dyntype = dyntype
+        actuator.dynprm = np.r_[time_constant, np.zeros(len(actuator.dynprm) - 1)]
+
+
 def build_plant_spec(robot: RobotSpec, scenario: Scenario, timestep: float | None = None) -> mujoco.MjSpec:
     """Returns the spec of the plant an episode simulates: the robot's scene with the scenario applied."""
     spec = robot_spec_from_assets(robot, timestep)
@@ -51,6 +74,8 @@ def build_plant_spec(robot: RobotSpec, scenario: Scenario, timestep: float | Non
         attach_payload(spec, robot.end_effector_site, robot.payload, scenario.payload_scale)
     if scenario.friction_scale != 1.0:
         scale_joint_friction(spec, scenario.friction_scale)
+    if scenario.actuator_lag:
+        add_actuator_lag(spec, scenario.actuator_lag)
     return spec
 
 
