@@ -26,6 +26,20 @@ def test_list_shows_robots_controllers_tasks_scenarios_and_suites(capsys):
         assert word in out
 
 
+def test_list_shows_every_scenario_kind_with_its_parameters_units_and_defaults(capsys):
+    """List shows each scenario kind, and each parameter's unit, range and default."""
+    from armbench.envs.scenarios import scenario_parameters
+
+    code, out, _ = run_cli(capsys, "list")
+    assert code == 0
+    for kind, parameters in scenario_parameters().items():
+        assert f"  {kind}({', '.join(parameters)})" in out
+        for name, info in parameters.items():
+            line = next(line for line in out.splitlines() if line.strip().startswith(f"{name} ") and info.unit in line
+                        and info.description in line)  # fmt: skip
+            assert info.range_text in line and f"default {info.default!r}" in line
+
+
 def test_run_json_prints_the_metrics(capsys):
     """Run json prints the metrics."""
     code, out, _ = run_cli(capsys, "run", "planar_2r", "-c", "pd_gravity", "-t", "step", "--duration", "0.5",

@@ -3,7 +3,15 @@
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.robot_spec import Payload, RobotSpec
 from armbench.envs.robots import ROBOTS, get_robot
-from armbench.envs.scenarios import SCENARIOS, Scenario, get_scenario
+from armbench.envs.scenarios import (
+    KINDS,
+    SCENARIOS,
+    ParameterInfo,
+    Scenario,
+    get_scenario,
+    scenario_parameters,
+    with_level,
+)
 from armbench.envs.tasks import TASKS, make_task
 
 __all__ = [
@@ -12,9 +20,13 @@ __all__ = [
     "RobotSpec",
     "ROBOTS",
     "get_robot",
+    "KINDS",
     "SCENARIOS",
+    "ParameterInfo",
     "Scenario",
     "get_scenario",
+    "scenario_parameters",
+    "with_level",
     "TASKS",
     "make_task",
 ]

@@ -374,11 +374,11 @@ class ArmEnv(MujocoEnv):
         if begin > first:
             mujoco.mj_step(model, data, nstep=begin - first)
         wrench = data.xfrc_applied[self._tool_body]
-        force = self.disturbance_force
+        force, moment = self.disturbance_force, np.zeros(3)
         for _ in range(end - begin):
             mujoco.mj_kinematics(model, data)  # mj_step leaves the poses one step behind the state
-            wrench[:3] = force
-            wrench[3:] = np.cross(data.site_xpos[self._site_id] - data.xipos[self._tool_body], force)
+            mujoco.mju_cross(moment, data.site_xpos[self._site_id] - data.xipos[self._tool_body], force)
+            wrench[:3], wrench[3:] = force, moment
             mujoco.mj_step(model, data)
         if end == off:  # the window is over; inside it, the last step's wrench stays visible in xfrc_applied
             wrench[:] = 0.0

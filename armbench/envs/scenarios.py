@@ -336,7 +336,7 @@ def levels_of(scenario: Scenario) -> Levels:
     levels = {}
     for kind, spec in KINDS.items():
         values = {name: getattr(scenario, info.field) for name, info in spec.parameters.items()}
-        if KINDS[kind].is_present(values):
+        if spec.is_present(values):
             levels[kind] = values
     return levels
 
@@ -385,7 +385,7 @@ def _checked(kind: str, name: str, raw: Any) -> Any:
             raise bad("is not an integer")
         value = int(value)
     else:
-        value = float(f"{value:.12g}")
+        value = float(f"{value:.12g}") + 0.0  # + 0.0 turns -0.0 into 0.0: one name per level
     below = value < info.low or (info.low_open and value == info.low)
     above = value > info.high or (info.high_open and value == info.high)
     if below or above:

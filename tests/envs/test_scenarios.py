@@ -94,7 +94,7 @@ def test_with_level_sets_one_parameter_and_adds_the_kind_at_its_defaults():
 
 
 def test_levels_computed_by_a_sweep_get_the_name_of_the_typed_number():
-    """linspace levels (0.15000000000000002, ...) are rounded to 12 digits: names a user can type."""
+    """Levels from a linspace (0.15000000000000002, ...) are rounded to 12 digits: names a user can type."""
     for level in np.linspace(0.0, 0.5, 11):
         name = with_level("nominal", "model_error.size", level)
         assert get_scenario(name).model_error == round(level, 12)
@@ -157,7 +157,8 @@ def test_a_bad_scenario_text_names_the_bad_value_and_the_valid_choices(text, mes
 
 def test_with_level_refuses_unknown_parameters_and_non_numbers():
     """with_level lists the valid kind.parameter names; a bool is not a level."""
-    with pytest.raises(ValueError, match=r"unknown scenario parameter 'delay.period'; valid parameters: .*delay.periods"):
+    message = r"unknown scenario parameter 'delay.period'; valid parameters: .*delay.periods"
+    with pytest.raises(ValueError, match=message):
         with_level("nominal", "delay.period", 2)
     with pytest.raises(ValueError, match="has type bool, not a number"):
         with_level("nominal", "delay.periods", True)
@@ -195,13 +196,16 @@ class Replay:
     """A controller that returns a fixed torque sequence, one row per step."""
 
     def __init__(self, torques):
+        """Keeps the sequence, shape (N, n)."""
         self.torques, self.k = torques, 0
 
     def act(self, obs):
+        """Returns the next row."""
         self.k += 1
         return self.torques[self.k - 1]
 
     def signals(self):
+        """Returns no signals."""
         return {}
 
 
@@ -336,7 +340,7 @@ def test_the_disturbance_acts_on_the_joints_as_the_jacobian_transpose_of_the_for
 
 @pytest.mark.parametrize("robot", ["planar_2r", "roboturb"])
 def test_holding_a_pose_under_the_disturbance_needs_gravity_minus_j_transpose_f_in_its_window(robot):
-    """tau = g(q) - J^T F while the force is on (steps in [start, start + duration)), g(q) otherwise: rest.
+    """Rest needs tau = g(q) - J^T F while the force is on (steps in [start, start + duration)), else g(q).
 
     Both robots have no joint friction, so a wrong force, moment arm or window would move them; without
     the J^T F term the same law does move the robot (the check can fail).
