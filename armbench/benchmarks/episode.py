@@ -20,7 +20,7 @@ import armbench
 from armbench.benchmarks.metrics import episode_metrics
 from armbench.controllers import make_controller
 from armbench.controllers.base import Observation
-from armbench.dynamics import DynamicsModel, perturbed_robot_model_for
+from armbench.dynamics import DynamicsModel, perturbed_robot_model_for, simplified_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
 
@@ -159,8 +159,12 @@ def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None) -> Ar
 
 
 def controller_model_for(env: ArmEnv, config: RunConfig) -> DynamicsModel:
-    """Returns the controller's belief: the nominal robot, perturbed when the scenario says so."""
+    """Returns the controller's belief: the nominal robot, perturbed or simplified when the scenario says so."""
     error = env.scenario.model_error
+    if env.scenario.simplified_model:
+        if error:
+            raise ValueError(f"scenario {env.scenario.name!r}: a simplified model cannot also be perturbed")
+        return simplified_model_for(env.scenario.simplified_model, env.robot.name, env.nominal_model, env.joint_names)
     if not error:
         return env.robot_model()
     rng = np.random.default_rng([config.seed, _MODEL_ERROR_STREAM])

@@ -181,14 +181,18 @@ class Verification:
 def verify(log: RunLog) -> Verification:
     """Re-simulates the run from the attached models and configuration and compares it with the log."""
     from armbench.benchmarks.episode import RunConfig, run_episode
-    from armbench.dynamics import robot_model_for
+    from armbench.dynamics import robot_model_for, simplified_model_for
+    from armbench.envs.scenarios import get_scenario
 
     state = _require(log, STATE)
     config = RunConfig.from_dict(log.config)
     if "controller_model.mjb" not in log.attachments:
         raise LogReadError(f"{log.path}: no controller model attached; cannot re-simulate")
     joints = settings(log).get("joints") or []
-    controller_model = robot_model_for(model_from_bytes(log.attachments["controller_model.mjb"]), joints)
+    belief = model_from_bytes(log.attachments["controller_model.mjb"])
+    simplified = get_scenario(config.scenario).simplified_model  # the attachment is the MJCF it was built on
+    controller_model = (simplified_model_for(simplified, config.robot, belief, joints) if simplified
+                        else robot_model_for(belief, joints))  # fmt: skip
     result = run_episode(config, plant_model=plant_model(log), controller_model=controller_model)
     history = result.history
     n = min(len(state["t"]), result.steps)

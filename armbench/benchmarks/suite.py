@@ -21,7 +21,13 @@ radius = 0.05
 
 [scenario_tasks]          # optional: a scenario runs only these tasks (default: the suite's tasks)
 payload = ["sinusoid", "circle"]
+
+[scenario_robots]         # optional: a scenario runs only on these robots (default: the suite's robots)
+simplified_model = ["puma560"]
 ```
+
+A scenario that gives the controller a simplified model (``Scenario.simplified_model``) must be limited to
+the robots that model describes.
 """
 
 from __future__ import annotations
@@ -34,6 +40,7 @@ from typing import Any
 
 from armbench.benchmarks.episode import RunConfig
 from armbench.controllers import controller_names, get_controller_class
+from armbench.dynamics import SIMPLIFIED_MODELS
 from armbench.envs.robots import ROBOTS, get_robot
 from armbench.envs.scenarios import get_scenario
 from armbench.envs.tasks import TASKS, CartesianPath
@@ -45,7 +52,7 @@ else:  # pragma: no cover
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 _SUITE_KEYS = {"name", "description", "robots", "tasks", "scenarios", "seeds", "controllers", "task_params",
-               "duration", "scenario_tasks"}  # fmt: skip
+               "duration", "scenario_tasks", "scenario_robots"}  # fmt: skip
 _CONTROLLER_KEYS = {"name", "label", "description", "gains"}
 
 
@@ -81,6 +88,7 @@ class Suite:
     task_params: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     duration: float | None = None
     scenario_tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    scenario_robots: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     def episodes(self) -> list[Episode]:
         """Returns every episode of the cross product, in a stable order."""
@@ -89,6 +97,8 @@ class Suite:
             for task in self.tasks or supported_tasks(robot):
                 for scenario in self.scenarios:
                     if scenario in self.scenario_tasks and task not in self.scenario_tasks[scenario]:
+                        continue
+                    if scenario in self.scenario_robots and robot not in self.scenario_robots[scenario]:
                         continue
                     for entry in self.controllers:
                         for seed in self.seeds:
@@ -168,6 +178,7 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
                 f"scenario_tasks names {scenario!r}, which is not in the suite's scenarios {list(scenarios)}"
             )
         scenario_tasks[scenario] = _names(names, f"tasks of scenario {scenario!r}", list(TASKS))
+    scenario_robots = _scenario_robots(raw.get("scenario_robots", {}), robots, scenarios)
     return Suite(
         name=str(raw.get("name", default_name)),
         description=str(raw.get("description", "")),
@@ -179,7 +190,31 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
         task_params=dict(raw.get("task_params", {})),
         duration=raw.get("duration"),
         scenario_tasks=scenario_tasks,
+        scenario_robots=scenario_robots,
     )
+
+
+def _scenario_robots(
+    raw: Mapping[str, Any], robots: tuple[str, ...], scenarios: tuple[str, ...]
+) -> dict[str, tuple[str, ...]]:
+    """Returns the ``scenario_robots`` table, checked: a simplified model's scenario runs only on its robot."""
+    table = {}
+    for scenario, names in raw.items():
+        if scenario not in scenarios:
+            raise ValueError(
+                f"scenario_robots names {scenario!r}, which is not in the suite's scenarios {list(scenarios)}"
+            )
+        table[scenario] = _names(names, f"robots of scenario {scenario!r}", list(ROBOTS))
+    for scenario in scenarios:
+        simplified = get_scenario(scenario).simplified_model
+        if not simplified:
+            continue
+        described = SIMPLIFIED_MODELS[simplified][0]
+        wrong = sorted(set(robots) & set(table.get(scenario, robots)) - {described})
+        if wrong:
+            raise ValueError(f"scenario {scenario!r} gives the controller a model of {described} only, but the "
+                             f"suite runs it on {wrong}; add scenario_robots.{scenario} = ['{described}']")
+    return table
 
 
 def _controller_entries(raw: Any) -> tuple[ControllerEntry, ...]:

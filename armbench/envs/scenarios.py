@@ -31,6 +31,8 @@ class Scenario:
         model_error: relative error bound of the controller's model: each body's mass, inertia and
             centre-of-mass offset and each joint's armature are scaled by 1 + U(-e, e) (seeded).
         control_period: the sampling period this condition imposes, s (None: the env's own).
+        simplified_model: the controller's belief is this simplified model of the robot (a name in
+            ``armbench.dynamics.SIMPLIFIED_MODELS``) instead of the exact one ("": the exact one).
     """
 
     name: str
@@ -41,6 +43,7 @@ class Scenario:
     velocity_noise: float = 0.0
     model_error: float = 0.0
     control_period: float | None = None
+    simplified_model: str = ""
 
     @property
     def changes_plant(self) -> bool:
@@ -87,6 +90,16 @@ SCENARIOS: dict[str, Scenario] = {
             "control sampled every 22 ms, the period of Sasaki's (1997) DSP controller",
             control_period=0.022,
         ),
+        Scenario(
+            "simplified_model",
+            "controller's model is Galhano's (1992) Table 2.2 PUMA 560 (1 % pruning), friction as the full model's",
+            simplified_model="galhano_table_2_2",
+        ),
+        Scenario(
+            "simplified_fit",
+            "controller's model is Table 2.2's pruned terms with constants fitted to this PUMA (pruning error only)",
+            simplified_model="galhano_table_2_2_fitted",
+        ),
     )
 }
 
@@ -94,7 +107,8 @@ SCENARIOS: dict[str, Scenario] = {
 def combine(first: Scenario, second: Scenario) -> Scenario:
     """Returns the scenario that applies both.
 
-    Payloads add, friction factors multiply, noises and model errors take the larger.
+    Payloads add, friction factors multiply, noises and model errors take the larger, a simplified model
+    or control period of the second wins.
     """
     return Scenario(
         name=f"{first.name}+{second.name}",
@@ -105,6 +119,7 @@ def combine(first: Scenario, second: Scenario) -> Scenario:
         velocity_noise=max(first.velocity_noise, second.velocity_noise),
         model_error=max(first.model_error, second.model_error),
         control_period=second.control_period if second.control_period is not None else first.control_period,
+        simplified_model=second.simplified_model or first.simplified_model,
     )
 
 
