@@ -1,4 +1,4 @@
-"""The ``armbench`` command: list | gains | run | bench | replay | overhead."""
+"""The ``armbench`` command: list | gains | run | bench | replay | overhead | statistics."""
 
 from __future__ import annotations
 
@@ -172,6 +172,36 @@ def _command_overhead(args: argparse.Namespace) -> int:
     return 0
 
 
+def _command_statistics(args: argparse.Namespace) -> int:
+    """Prints a robot's torque statistics (P2.5, P97.5, IP95 per joint and part); optionally plots them."""
+    import time
+
+    from armbench.analysis.statistics import format_statistics, torque_statistics
+
+    start = time.perf_counter()
+    speed = _parse_value(args.speed) if args.speed is not None else None
+    acceleration = _parse_value(args.acceleration) if args.acceleration is not None else None
+    for name, value in (("--speed", speed), ("--acceleration", acceleration)):
+        if isinstance(value, str):
+            raise ValueError(f"{name} must be a number or a comma-separated list of numbers, got {value!r}")
+    stats = torque_statistics(args.robot, samples=args.samples, space=args.space, distribution=args.distribution,
+                              seed=args.seed, speed=speed, acceleration=acceleration, model=args.model)  # fmt: skip
+    elapsed = time.perf_counter() - start
+    plot = None
+    if args.plot:
+        from armbench.analysis.statistics_plot import plot_torque_statistics
+
+        plot = str(plot_torque_statistics(stats, args.plot))
+    if args.json:
+        print(json.dumps({**stats.to_dict(), "plot": plot}, allow_nan=False))
+        return 0
+    print(format_statistics(stats))
+    print(f"{stats.samples} samples in {elapsed:.2f} s")
+    if plot:
+        print(f"plot written to {plot}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Returns the argument parser of the ``armbench`` command."""
     parser = argparse.ArgumentParser(prog="armbench", description="MuJoCo testbed for robot-arm control.")
@@ -223,6 +253,23 @@ def build_parser() -> argparse.ArgumentParser:
     overhead.add_argument("robots", nargs="*", help="robots to measure (default: all)")
     overhead.add_argument("--steps", type=int, default=5000, help="control steps per measurement")
     overhead.set_defaults(handler=_command_overhead)
+
+    statistics = commands.add_parser("statistics", help="torque statistics (IP95 per joint and part), Galhano 1992")
+    statistics.add_argument("robot", help="robot name (armbench list)")
+    statistics.add_argument("--samples", type=int, default=100_000, help="number of draws (default: 100000)")
+    statistics.add_argument("--space", choices=["joint", "task"],
+                            help="draw joint states, or task states through the IK (default: joint; task for a "
+                                 "closed chain)")  # fmt: skip
+    statistics.add_argument("--distribution", choices=["uniform", "normal"], default="uniform",
+                            help="uniform over the ranges, or normal, sigma = half the range (default: uniform)")
+    statistics.add_argument("--speed", help="velocity half-width(s), one or a comma list (default: speed limits)")
+    statistics.add_argument("--acceleration", help="acceleration half-width(s) (default: speed / 0.5 s)")
+    statistics.add_argument("--model", default="exact",
+                            help="exact, or a simplified model: galhano_table_2_2, galhano_table_2_2_fitted")
+    statistics.add_argument("--plot", metavar="FILE.png", help="write the histograms here")
+    statistics.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    statistics.add_argument("--seed", type=int, default=0)
+    statistics.set_defaults(handler=_command_statistics)
     return parser
 
 

@@ -43,12 +43,15 @@ def jacobian(q: np.ndarray) -> np.ndarray:
     )
 
 
-def inverse_kinematics(p: np.ndarray, elbow: str = "up") -> np.ndarray:
+def inverse_kinematics(
+    p: np.ndarray, elbow: str = "up", link_lengths: tuple[float, float] = LINK_LENGTHS
+) -> np.ndarray:
     """Returns the joint angles that put the tip at p (eq. 4.11a), shape (..., 2), rad.
 
     Args:
         p: tip position(s) (p1, p2), shape (..., 2), m.
         elbow: "up" (q2 < 0, elbow above the line shoulder-tip) or "down" (q2 > 0).
+        link_lengths: (l1, l2), m (another arm of the same family, e.g. Galhano's link-ratio sweep).
 
     Raises:
         UnreachablePoseError: when a target lies outside the annulus (l1 - l2)^2 <= |p|^2 <= (l1 + l2)^2
@@ -58,7 +61,7 @@ def inverse_kinematics(p: np.ndarray, elbow: str = "up") -> np.ndarray:
     if elbow not in ("up", "down"):
         raise ValueError(f"elbow must be 'up' or 'down', got {elbow!r}")
     p = np.asarray(p, dtype=float)
-    l1, l2 = LINK_LENGTHS
+    l1, l2 = link_lengths
     radius_squared = p[..., 0] ** 2 + p[..., 1] ** 2
     cos_q2 = (radius_squared - l1**2 - l2**2) / (2 * l1 * l2)
     # A relative tolerance lets the boundary of the workspace itself be reached.
@@ -74,6 +77,35 @@ def inverse_kinematics(p: np.ndarray, elbow: str = "up") -> np.ndarray:
     q1 = np.arctan2(p[..., 1], p[..., 0]) - np.arctan2(l2 * np.sin(q2), l1 + l2 * np.cos(q2))
     q1 = np.mod(q1 + np.pi, 2 * np.pi) - np.pi
     return np.stack([q1, q2], axis=-1)
+
+
+def inverse_rates(
+    q: np.ndarray, pd: np.ndarray, pdd: np.ndarray, link_lengths: tuple[float, float] = LINK_LENGTHS
+) -> tuple[np.ndarray, np.ndarray]:
+    """Returns the joint velocities and accelerations (qd, qdd) for tip velocity pd and acceleration pdd at q.
+
+    Eqs. 4.11b-c with q12 = q1 + q2: qd = J^-1 pd, and
+    (qdd1, qdd12) = [[l2 C12, l2 S12], [-l1 C1, -l1 S1]] pdd / (l1 l2 S2)
+    + [[l1 l2 C2, l2^2], [-l1^2, -l1 l2 C2]] (qd1^2, qd12^2) / (l1 l2 S2); qdd2 = qdd12 - qdd1. Singular at
+    S2 = 0 (eq. 4.13).
+
+    Args:
+        q: joint angles, shape (..., 2), rad.
+        pd: tip velocity, shape (..., 2), m/s.
+        pdd: tip acceleration, shape (..., 2), m/s^2.
+        link_lengths: (l1, l2), m.
+    """
+    l1, l2 = link_lengths
+    q, pd, pdd = (np.asarray(a, dtype=float) for a in (q, pd, pdd))
+    c1, s1 = np.cos(q[..., 0]), np.sin(q[..., 0])
+    c12, s12 = np.cos(q[..., 0] + q[..., 1]), np.sin(q[..., 0] + q[..., 1])
+    c2, det = np.cos(q[..., 1]), l1 * l2 * np.sin(q[..., 1])
+    qd1 = (l2 * c12 * pd[..., 0] + l2 * s12 * pd[..., 1]) / det
+    qd12 = (-l1 * c1 * pd[..., 0] - l1 * s1 * pd[..., 1]) / det
+    squares = (qd1**2, qd12**2)
+    qdd1 = (l2 * c12 * pdd[..., 0] + l2 * s12 * pdd[..., 1] + l1 * l2 * c2 * squares[0] + l2**2 * squares[1]) / det
+    qdd12 = (-l1 * c1 * pdd[..., 0] - l1 * s1 * pdd[..., 1] - l1**2 * squares[0] - l1 * l2 * c2 * squares[1]) / det
+    return np.stack([qd1, qd12 - qd1], axis=-1), np.stack([qdd1, qdd12 - qdd1], axis=-1)
 
 
 def elbow_of(q: np.ndarray) -> str:

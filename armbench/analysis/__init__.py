@@ -1,0 +1,1 @@
+"""Studies of a robot that are not episodes: wrench capability, torque statistics."""
