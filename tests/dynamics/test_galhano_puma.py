@@ -175,3 +175,13 @@ def test_suites_run_a_simplified_model_only_on_the_robot_it_describes():
     suite = parse_suite({**raw, "scenario_robots": {"simplified_model": ["puma560"]}})
     runs = {(e.config.robot, e.config.scenario) for e in suite.episodes()}
     assert runs == {("planar_2r", "nominal"), ("puma560", "nominal"), ("puma560", "simplified_model")}
+
+
+@pytest.mark.parametrize("name", ["default", "full"])
+def test_shipped_suites_run_the_simplified_model_on_the_puma(name):
+    """The default and full suites have ``simplified_model`` episodes, all of them on the PUMA."""
+    from armbench.benchmarks.suite import load_suite
+
+    episodes = [e.config for e in load_suite(name).episodes() if get_scenario(e.config.scenario).simplified_model]
+    assert {config.scenario for config in episodes} >= {"simplified_model"}
+    assert {config.robot for config in episodes} == {"puma560"}
