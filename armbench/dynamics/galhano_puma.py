@@ -43,6 +43,7 @@ import numpy as np
 
 from armbench.dynamics.friction import DEFAULT_SIGN_WIDTH, JointFriction
 from armbench.dynamics.perturbation import _check_relative_error
+from armbench.dynamics.serial import RobotModel
 
 # Table 2.2's angles minus ours (rad).
 TABLE_ANGLE_OFFSET = np.array([0.0, np.pi, np.pi, 0.0, 0.0, 0.0])
@@ -65,7 +66,10 @@ _NAMES = tuple(TABLE_2_2_CONSTANTS)
 
 @dataclass(frozen=True)
 class _Trig:
-    """The table's trigonometric auxiliaries at its angles, each shape (...) or (..., 1)."""
+    """The table's trigonometric auxiliaries at its angles: floats for one configuration, else arrays (...).
+
+    For the regressor of a batch the arrays get a trailing axis, shape (..., 1), that broadcasts over theta.
+    """
 
     s2: np.ndarray
     c2: np.ndarray
@@ -81,7 +85,7 @@ class _Trig:
 
     @classmethod
     def at(cls, q: np.ndarray, trailing_axis: bool) -> _Trig:
-        """Returns the auxiliaries at our joint angles q, shape (..., 6); a trailing axis broadcasts over theta."""
+        """Returns the auxiliaries at our joint angles q, shape (6,) or (..., 6) (see the class docstring)."""
         t = np.asarray(q, dtype=float) + TABLE_ANGLE_OFFSET
         if t.ndim == 1:  # one configuration: Python floats, whose arithmetic is ~10x cheaper than numpy scalars'
             q2, q3, q4, q5 = (float(angle) for angle in t[1:5])
@@ -322,7 +326,7 @@ class GalhanoPuma560:
         return e / (1 - e) * np.abs(self.parameters())
 
     def regressor(self, q: np.ndarray, qd: np.ndarray, qd_r: np.ndarray, qdd_r: np.ndarray) -> np.ndarray:
-        """Returns Y with Y theta = D(q) qdd_r + C(q, qd) qd_r + g(q) + f(qd_r), shape (..., 6, 40).
+        """Returns Y with Y theta = D(q) qdd_r + C(q, qd) qd_r + g(q) + f(qd_r), shape (..., 6, 46).
 
         The table's columns are its terms evaluated with each constant set to 1 and the others to 0 (every
         term is linear in one constant); the friction columns are ``JointFriction.regressor(qd_r)``.
@@ -362,8 +366,6 @@ def fitted_galhano_puma560(
     models take it from the MJCF), over ``FIT_SAMPLES`` seeded draws, each joint's rows divided by that
     joint's RMS torque so the wrist counts as much as the shoulder.
     """
-    from armbench.dynamics.serial import RobotModel  # the exact model is only the reference of the fit
-
     exact, table = RobotModel(model, joints, friction_sign_width), GalhanoPuma560(model, joints, friction_sign_width)
     rng = np.random.default_rng(FIT_SEED)
     ids = [model.joint(name).id for name in joints]
