@@ -1,4 +1,4 @@
-"""Torque statistics (armbench.analysis.statistics) against closed forms and against their plain reference paths."""
+"""Torque statistics (armbench.analysis.statistics, .sampling) against closed forms and their plain reference paths."""
 
 import json
 
@@ -6,16 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from armbench.analysis.statistics import (
-    PARTS,
-    draw_states,
-    joint_ranges,
-    joint_states_from_task,
-    task_ranges,
-    torque_parts,
-    torque_parts_plain,
-    torque_statistics,
-)
+from armbench.analysis.sampling import draw_states, joint_ranges, joint_states_from_task, task_ranges
+from armbench.analysis.statistics import PARTS, torque_parts, torque_parts_plain, torque_statistics
 from armbench.cli import main
 from armbench.dynamics import GalhanoPuma560, RobotModel
 from armbench.envs.kinematics import planar_2r
