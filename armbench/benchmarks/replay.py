@@ -16,6 +16,7 @@ from armbench.benchmarks.episode_record import EpisodeRecord, from_arrays
 from armbench.benchmarks.loop import History
 from armbench.benchmarks.metrics import episode_metrics, format_metrics
 from armbench.dynamics import robot_model_for
+from armbench.envs.scenarios import get_scenario
 from armbench.record.errors import LogReadError
 from armbench.record.limits import Limits, resolve
 from armbench.record.model import load_model, model_from_mjb
@@ -327,8 +328,8 @@ def verify(log: RunLog, limits: Limits | None = None) -> Verification:
     """
     state = _require(log, STATE)
     config = checked_config(log, limits)
-    controller_model = None
-    if "controller_model.mjb" in log.attachments:
+    controller_model = None  # a simplified belief is rebuilt from the configuration, as the run built it
+    if "controller_model.mjb" in log.attachments and not get_scenario(config.scenario).simplified_model:
         controller_mjb = model_from_mjb(log.attachments["controller_model.mjb"],
                                         f"{log.path}: the attachment 'controller_model.mjb'", limits)
         controller_model = robot_model_for(controller_mjb, settings(log)["joints"])

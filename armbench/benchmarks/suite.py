@@ -22,7 +22,13 @@ radius = 0.05
 
 [scenario_tasks]          # optional: a scenario runs only these tasks (default: the suite's tasks)
 payload = ["sinusoid", "circle"]
+
+[scenario_robots]         # optional: a scenario runs only on these robots (default: the suite's robots)
+simplified_model = ["puma560"]
 ```
+
+A scenario that gives the controller a simplified model (``Scenario.simplified_model``) must be limited to
+the robots that model describes.
 """
 
 from __future__ import annotations
@@ -36,6 +42,7 @@ from typing import Any
 from armbench.benchmarks.episode import RunConfig
 from armbench.benchmarks.results import check_name
 from armbench.controllers import controller_names, get_controller_class
+from armbench.dynamics import SIMPLIFIED_MODELS
 from armbench.envs.robots import ROBOTS, get_robot
 from armbench.envs.scenarios import get_scenario
 from armbench.envs.tasks import TASKS, CartesianPath
@@ -47,7 +54,7 @@ else:  # pragma: no cover
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 _SUITE_KEYS = {"name", "description", "robots", "tasks", "scenarios", "seeds", "controllers", "task_params",
-               "duration", "scenario_tasks", "baseline", "initial_noise"}  # fmt: skip
+               "duration", "scenario_tasks", "scenario_robots", "baseline", "initial_noise"}  # fmt: skip
 DEFAULT_SEEDS = (0, 1, 2, 3, 4)
 _CONTROLLER_KEYS = {"name", "label", "description", "gains"}
 
@@ -86,6 +93,7 @@ class Suite:
     scenario_tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     baseline: str | None = None
     initial_noise: float = 0.0
+    scenario_robots: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     def episodes(self) -> list[Episode]:
         """Returns every episode of the cross product, in a stable order.
@@ -101,6 +109,8 @@ class Suite:
                     if scenario in self.scenario_tasks and task not in self.scenario_tasks[scenario]:
                         continue
                     seeds = self.seeds if cell_is_random(scenario, self.initial_noise) else self.seeds[:1]
+                    if scenario in self.scenario_robots and robot not in self.scenario_robots[scenario]:
+                        continue
                     for entry in self.controllers:
                         for seed in seeds:
                             config = RunConfig(
@@ -196,6 +206,7 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
     initial_noise = float(raw.get("initial_noise", 0.0))
     if not (initial_noise >= 0 and initial_noise < float("inf")):
         raise ValueError(f"suite key 'initial_noise' must be a finite number >= 0, got {raw['initial_noise']!r}")
+    scenario_robots = _scenario_robots(raw.get("scenario_robots", {}), robots, scenarios)
     return Suite(
         name=check_name(str(raw.get("name", default_name))),
         description=str(raw.get("description", "")),
@@ -209,7 +220,31 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
         scenario_tasks=scenario_tasks,
         baseline=baseline,
         initial_noise=initial_noise,
+        scenario_robots=scenario_robots,
     )
+
+
+def _scenario_robots(
+    raw: Mapping[str, Any], robots: tuple[str, ...], scenarios: tuple[str, ...]
+) -> dict[str, tuple[str, ...]]:
+    """Returns the ``scenario_robots`` table, checked: a simplified model's scenario runs only on its robot."""
+    table = {}
+    for scenario, names in raw.items():
+        if scenario not in scenarios:
+            raise ValueError(
+                f"scenario_robots names {scenario!r}, which is not in the suite's scenarios {list(scenarios)}"
+            )
+        table[scenario] = _names(names, f"robots of scenario {scenario!r}", list(ROBOTS))
+    for scenario in scenarios:
+        simplified = get_scenario(scenario).simplified_model
+        if not simplified:
+            continue
+        described = SIMPLIFIED_MODELS[simplified][0]
+        wrong = sorted(set(robots) & set(table.get(scenario, robots)) - {described})
+        if wrong:
+            raise ValueError(f"scenario {scenario!r} gives the controller a model of {described} only, but the "
+                             f"suite runs it on {wrong}; add scenario_robots.{scenario} = ['{described}']")
+    return table
 
 
 def _controller_entries(raw: Any) -> tuple[ControllerEntry, ...]:

@@ -44,6 +44,9 @@ STANDARD_GRAVITY = 9.80665
 
 Levels = dict[str, dict[str, Any]]  # kind -> parameter -> value
 
+# The simplified models a scenario can give the controller, by variant (``armbench.dynamics.SIMPLIFIED_MODELS``).
+SIMPLIFIED_VARIANTS = {1: "galhano_table_2_2", 2: "galhano_table_2_2_fitted"}
+
 
 @dataclass(frozen=True)
 class Scenario:
@@ -71,6 +74,9 @@ class Scenario:
         disturbance_force: the external force at the tool, in weights of the rated payload (0: none).
         disturbance_start: when it comes on, s.
         disturbance_duration: how long it stays on, s.
+        simplified_variant: the controller's belief is a simplified model of the robot instead of the exact
+            one: 0 none, 1 Galhano's Table 2.2 PUMA as printed, 2 its pruned terms with the constants fitted
+            to the plant (``SIMPLIFIED_VARIANTS`` names the ``armbench.dynamics.SIMPLIFIED_MODELS`` entry).
     """
 
     name: str
@@ -88,11 +94,12 @@ class Scenario:
     disturbance_force: float = 0.0
     disturbance_start: float = 1.0
     disturbance_duration: float = 0.1
+    simplified_variant: int = 0
 
     @property
-    def is_random(self) -> bool:
-        """Returns True when the condition draws random numbers (noise, a wrong model), so seeds differ."""
-        return bool(self.position_noise or self.velocity_noise or self.model_error)
+    def simplified_model(self) -> str:
+        """Returns the name of the simplified model that is the controller's belief ("" for the exact one)."""
+        return SIMPLIFIED_VARIANTS.get(self.simplified_variant, "")
 
     @property
     def changes_plant(self) -> bool:
@@ -297,6 +304,13 @@ KINDS: dict[str, ScenarioKind] = {
             duration=P("disturbance_duration", 0.1, "s", 0, 1e6, "how long it stays on", qualifier=True),
         ),
         _kind(
+            "simplified_model",
+            "controller's model is Galhano's simplified PUMA 560 (Table 2.2), variant {variant} (1: as printed, "
+            "2: constants fitted to the plant)",
+            variant=P("simplified_variant", 1, "variant", 0, 2, "1: Table 2.2 as printed; 2: its pruned terms with "
+                      "fitted constants", integer=True),
+        ),
+        _kind(
             "sampling",
             "control sampled every {period:g} s",
             period=P("control_period", 0.022, "s", 0, 10, "the control period (a multiple of the timestep)",
@@ -328,6 +342,16 @@ SCENARIOS: dict[str, Scenario] = {
             "sampling_22ms",
             "control sampled every 22 ms, the period of Sasaki's (1997) DSP controller",
             control_period=0.022,
+        ),
+        Scenario(
+            "simplified_model",
+            "controller's model is Galhano's (1992) Table 2.2 PUMA 560 (1 % pruning), friction as the full model's",
+            simplified_variant=1,
+        ),
+        Scenario(
+            "simplified_fit",
+            "controller's model is Table 2.2's pruned terms with constants fitted to this PUMA (pruning error only)",
+            simplified_variant=2,
         ),
     )
 }
