@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import platform
 from collections.abc import Mapping
@@ -23,6 +22,7 @@ from armbench.controllers import make_controller
 from armbench.dynamics import DynamicsModel, perturbed_robot_model_for, simplified_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
+from armbench.envs.scenarios import get_scenario
 
 # Stream of the seed that perturbs the controller's model, kept apart from the env's own stream.
 _MODEL_ERROR_STREAM = 1
@@ -53,6 +53,14 @@ class RunConfig:
     control_period: float | None = None
     initial_noise: float = 0.0
 
+    def __post_init__(self) -> None:
+        """Writes the scenario in its canonical form, so one condition has one configuration (and one key).
+
+        Raises:
+            ValueError: for an unknown or malformed scenario (the message lists the valid ones).
+        """
+        object.__setattr__(self, "scenario", get_scenario(self.scenario).name)
+
     def to_dict(self) -> dict[str, Any]:
         """Returns the configuration as plain JSON-compatible data."""
         return json.loads(json.dumps(dataclasses.asdict(self), default=_to_json))
@@ -73,11 +81,6 @@ class RunConfig:
             raise ValueError(f"run configuration lacks {missing}")
         return cls(**values)
 
-    @property
-    def config_id(self) -> str:
-        """Returns a short hash that identifies this configuration (used to skip finished episodes)."""
-        canonical = json.dumps(self.to_dict(), sort_keys=True)
-        return hashlib.sha1(canonical.encode()).hexdigest()[:12]
 
 
 def _to_json(value: Any) -> Any:

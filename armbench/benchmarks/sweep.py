@@ -43,7 +43,7 @@ from armbench.benchmarks.episode import RunConfig  # noqa: E402
 from armbench.benchmarks.metrics import METRICS  # noqa: E402
 from armbench.benchmarks.report import headline_metric  # noqa: E402
 from armbench.benchmarks.results import check_name  # noqa: E402
-from armbench.benchmarks.suite import SUITES_DIR, Episode  # noqa: E402
+from armbench.benchmarks.suite import SUITES_DIR, Episode, cell_is_random  # noqa: E402
 from armbench.controllers import get_controller_class  # noqa: E402
 from armbench.envs.robots import get_robot  # noqa: E402
 from armbench.envs.scenarios import get_scenario, scenario_parameters, with_level  # noqa: E402
@@ -146,13 +146,13 @@ class Sweep:
         return with_level(self.base_scenario, self.vary, level)
 
     def episodes(self) -> list[Episode]:
-        """Returns every level x law x seed episode."""
+        """Returns every level x law x seed episode; a deterministic level runs its first seed only."""
         return [
             Episode(RunConfig(self.robot, law, self.task, scenario=self.scenario(level), seed=seed,
                               duration=self.duration), law)  # fmt: skip
             for level in self.levels
             for law in self.controllers
-            for seed in self.seeds
+            for seed in (self.seeds if cell_is_random(self.scenario(level)) else self.seeds[:1])
         ]
 
 
