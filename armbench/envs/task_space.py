@@ -4,8 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from armbench.envs.redundancy import PlanarSubchain
 
 
 @dataclass(frozen=True)
@@ -19,12 +23,15 @@ class TaskSpace:
         inverse_path: (x samples, shape (N, m), in time order; q_start, shape (n,)) -> joint
             configurations, shape (N, n), continuous along the path and on the branch (or, for a redundant
             robot, in the null-space neighbourhood) of q_start.
+        planar_subchain: the planar revolute chain the redundancy-resolution tasks (``clp_circle``,
+            ``olm_circle``) drive, or None when the robot has none.
     """
 
     coordinates: tuple[str, ...]
     units: tuple[str, ...]
     forward: Callable[[np.ndarray], np.ndarray]
     inverse_path: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    planar_subchain: PlanarSubchain | None = None
 
     @property
     def dimension(self) -> int:
