@@ -41,7 +41,7 @@ def test_run_json_prints_the_metrics(capsys):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["run", "planar_3r", "-c", "pd"], "unknown robot 'planar_3r'; valid robots: planar_2r"),
+        (["run", "planar_9r", "-c", "pd"], "unknown robot 'planar_9r'; valid robots: planar_2r"),
         (["run", "planar_2r", "-c", "lqr"], "unknown controller 'lqr'; valid controllers: pd"),
         (["run", "planar_2r", "-c", "pd", "-t", "spiral"], "unknown task 'spiral'; valid tasks:"),
         (["run", "planar_2r", "-c", "pd", "-s", "icy"], "unknown scenario 'icy'; valid scenarios: nominal"),

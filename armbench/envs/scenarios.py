@@ -87,6 +87,11 @@ SCENARIOS: dict[str, Scenario] = {
             "control sampled every 22 ms, the period of Sasaki's (1997) DSP controller",
             control_period=0.022,
         ),
+        Scenario(
+            "sampling_1ms",
+            "control sampled every 1 ms (Duarte's step; Sasaki's arm, whose own period is 22 ms, 22 times faster)",
+            control_period=0.001,
+        ),
     )
 }
 

@@ -6,6 +6,8 @@ import numpy as np
 
 from armbench.envs.kinematics import roboturb as spatial
 from armbench.envs.kinematics import roboturb_planar as planar
+from armbench.envs.kinematics.planar_nr import PlanarChain
+from armbench.envs.redundancy import PlanarSubchain
 from armbench.envs.robot_spec import Payload, RobotSpec
 from armbench.envs.task_space import TaskSpace, unwrap_path
 
@@ -40,6 +42,24 @@ def _spatial_inverse_path(positions: np.ndarray, q_start: np.ndarray) -> np.ndar
     return unwrap_path(path.q, q_start, _SPATIAL_REVOLUTE)
 
 
+# The redundancy-resolution tasks drive the three parallel revolute joints (planar B, C, D = spatial C, D, F:
+# links 0.3, 0.3 and the 0.05 tool) with the tool point's position as the task; the rail (and the spatial
+# robot's rolls B, E, G) stay at home, the rail at mid-stroke (L_A = 0.175 m), which fixes the chain's base.
+_HOME_RAIL = 0.175
+_PLANAR_SUBCHAIN = PlanarSubchain(
+    PlanarChain(planar.LINK_LENGTHS, base=tuple(planar.RAIL_ORIGIN + _HOME_RAIL * planar.RAIL_DIRECTION)),
+    joints=(1, 2, 3),
+    plane="thesis x right, y up (world z)",
+)
+_SPATIAL_SUBCHAIN = PlanarSubchain(
+    # C sits at (0.15, -L_A, -0.089) in the base frame; C, D, F turn about base z, the plane is base x-y.
+    PlanarChain(spatial.LINK_LENGTHS, base=(float(spatial.SHOULDER_OFFSET[0]), -_HOME_RAIL)),
+    joints=(2, 3, 5),
+    plane="base x horizontal, base y up (the rail)",
+)
+# Duarte's drifting case scaled to the 0.65 m chain: r = l_T / 3, rho = l_T / 6 (his r = 1, rho = 0.5 of 3 m).
+_CIRCLE_OF_REDUNDANCY = {"centre_distance": 0.22, "radius": 0.11, "angular_rate": 3.0, "centre_angle": 0.0}
+
 # Assumption (both robots): a 0.5 kg repair tool (grinder head) as a 60 mm aluminium cube, its centre 30 mm
 # beyond the tool point along the tool axis; the thesis gives no payload.
 _TOOL = Payload(mass=0.5, inertia=(3.0e-4, 3.0e-4, 3.0e-4), offset=(0.0, 0.0, 0.03))
@@ -55,6 +75,7 @@ ROBOTURB_PLANAR = RobotSpec(
         units=("m", "m", "rad"),
         forward=planar.forward_kinematics,
         inverse_path=_planar_inverse_path,
+        planar_subchain=_PLANAR_SUBCHAIN,
     ),
     task_defaults={
         "step": {"offset": [0.04, 0.2, -0.3, 0.3]},
@@ -63,6 +84,8 @@ ROBOTURB_PLANAR = RobotSpec(
         "pose_step": {"offset": [-0.05, 0.05, 0.0]},
         "circle": {"radius": 0.08, "period": 3.0, "plane": (0, 1), "ramp_time": 1.0, "duration": 5.0},
         "line": {"displacement": [-0.15, 0.1, 0.0], "period": 3.0, "ramp_time": 1.0, "duration": 5.0},
+        "clp_circle": _CIRCLE_OF_REDUNDANCY,
+        "olm_circle": _CIRCLE_OF_REDUNDANCY,
     },
     # Joint inertias at home: 3.18 kg (rail, with the reflected rotor mass), 0.123, 0.059 and 0.010 kg m^2;
     # at 10 rad/s a PD gets kp = (318 N/m, 12.3, 5.9, 1.0 N m/rad), so the default step needs at most 45 % of
@@ -84,6 +107,7 @@ ROBOTURB = RobotSpec(
         units=("m", "m", "m"),
         forward=_spatial_position,
         inverse_path=_spatial_inverse_path,
+        planar_subchain=_SPATIAL_SUBCHAIN,
     ),
     task_defaults={
         "step": {"offset": [0.04, 0.3, 0.2, -0.3, 0.4, 0.3, 0.4]},
@@ -97,6 +121,8 @@ ROBOTURB = RobotSpec(
         # In the base y-z plane, across the flange axis (base x at home): the tool sweeps a repair patch.
         "circle": {"radius": 0.05, "period": 3.0, "plane": (1, 2), "ramp_time": 1.0, "duration": 5.0},
         "line": {"displacement": [0.0, 0.0, 0.12], "period": 3.0, "ramp_time": 1.0, "duration": 5.0},
+        "clp_circle": _CIRCLE_OF_REDUNDANCY,
+        "olm_circle": _CIRCLE_OF_REDUNDANCY,
     },
     # Joint inertias at home: 4.20 kg (rail), 0.231, 0.152, 0.069, 0.010, 0.010, 0.010 kg m^2; at 10 rad/s a
     # PD's step torque stays within 55 % of each limit (70 N; 10, 10, 8, 4, 4, 4 N m).
