@@ -21,6 +21,9 @@ radius = 0.05
 
 [scenario_tasks]          # optional: a scenario runs only these tasks (default: the suite's tasks)
 payload = ["sinusoid", "circle"]
+
+[robot_tasks]             # optional: a robot runs these tasks instead of the suite's
+planar_3r = ["clp_circle", "olm_circle"]
 ```
 """
 
@@ -36,7 +39,7 @@ from armbench.benchmarks.episode import RunConfig
 from armbench.controllers import controller_names, get_controller_class
 from armbench.envs.robots import ROBOTS, get_robot
 from armbench.envs.scenarios import get_scenario
-from armbench.envs.tasks import TASKS, CartesianPath
+from armbench.envs.tasks import TASKS, task_is_supported
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -45,7 +48,7 @@ else:  # pragma: no cover
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 _SUITE_KEYS = {"name", "description", "robots", "tasks", "scenarios", "seeds", "controllers", "task_params",
-               "duration", "scenario_tasks"}  # fmt: skip
+               "duration", "scenario_tasks", "robot_tasks"}  # fmt: skip
 _CONTROLLER_KEYS = {"name", "label", "description", "gains"}
 
 
@@ -81,12 +84,13 @@ class Suite:
     task_params: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     duration: float | None = None
     scenario_tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    robot_tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     def episodes(self) -> list[Episode]:
         """Returns every episode of the cross product, in a stable order."""
         episodes = []
         for robot in self.robots:
-            for task in self.tasks or supported_tasks(robot):
+            for task in self.robot_tasks.get(robot) or self.tasks or supported_tasks(robot):
                 for scenario in self.scenarios:
                     if scenario in self.scenario_tasks and task not in self.scenario_tasks[scenario]:
                         continue
@@ -107,9 +111,9 @@ class Suite:
 
 
 def supported_tasks(robot: str) -> list[str]:
-    """Returns the tasks a robot can run (Cartesian paths need a task space)."""
+    """Returns the tasks a robot can run (Cartesian paths need a task space, redundancy tasks a planar chain)."""
     spec = get_robot(robot)
-    return [name for name, cls in TASKS.items() if spec.task_space is not None or not issubclass(cls, CartesianPath)]
+    return [name for name, cls in TASKS.items() if task_is_supported(cls, spec.task_space)]
 
 
 def suite_names() -> list[str]:
@@ -168,6 +172,11 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
                 f"scenario_tasks names {scenario!r}, which is not in the suite's scenarios {list(scenarios)}"
             )
         scenario_tasks[scenario] = _names(names, f"tasks of scenario {scenario!r}", list(TASKS))
+    robot_tasks = {}
+    for robot, names in raw.get("robot_tasks", {}).items():
+        if robot not in robots:
+            raise ValueError(f"robot_tasks names {robot!r}, which is not in the suite's robots {list(robots)}")
+        robot_tasks[robot] = _names(names, f"tasks of robot {robot!r}", supported_tasks(robot))
     return Suite(
         name=str(raw.get("name", default_name)),
         description=str(raw.get("description", "")),
@@ -179,6 +188,7 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
         task_params=dict(raw.get("task_params", {})),
         duration=raw.get("duration"),
         scenario_tasks=scenario_tasks,
+        robot_tasks=robot_tasks,
     )
 
 

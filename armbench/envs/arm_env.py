@@ -52,7 +52,8 @@ class ArmEnv(MujocoEnv):
     ## Description
     The plant is a validated MJCF model of one of armbench's robots (``armbench list`` shows them), driven
     by torque (or force) motors in physical units. Each episode follows the reference of a *task* (set-point
-    step, quintic point-to-point, joint sinusoid, task-space set point, circle or line) on a plant condition given by a
+    step, quintic point-to-point, joint sinusoid, task-space set point, circle or line; on robots with a planar
+    revolute chain also Duarte's redundancy-resolution circles) on a plant condition given by a
     *scenario* (nominal, payload, sensor noise, ...). The env is the plant only: the controller is yours,
     or one of ``armbench.controllers``.
 
@@ -89,7 +90,7 @@ class ArmEnv(MujocoEnv):
     | Parameter | Type | Default | Description |
     |---|---|---|---|
     | `robot` | str or RobotSpec | | robot name (`armbench list`) |
-    | `task` | str | `"step"` | `step`, `quintic`, `sinusoid`, `pose_step`, `circle`, `line` |
+    | `task` | str | `"step"` | `step`, `quintic`, `sinusoid`, `pose_step`, `circle`, `line`, `clp_circle`, ... |
     | `scenario` | str or Scenario | `"nominal"` | plant condition |
     | `task_params` | dict | `None` | overrides of the task's parameters |
     | `duration` | float | `None` | episode length, s (None: the task's default) |

@@ -16,6 +16,7 @@ from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
+from armbench.envs.redundancy import clp_reference, fit_distal_joints, olm_reference
 from armbench.envs.task_space import TaskSpace
 
 
@@ -315,9 +316,207 @@ class CartesianSetPoint(CartesianPath):
         return np.tile(self.home_pose + offset, (len(t), 1))
 
 
+# Margin past the last whole cycle of a redundancy-resolution task, s: the drift metrics sample the path at
+# the end of the last cycle, which must lie inside the episode whatever the control period.
+_CYCLE_MARGIN = 0.05
+
+
+@dataclass
+class RedundantCircle(Task):
+    """Base of the redundancy-resolution tasks: Duarte's repeated tool-point circle (2002, ch. 4).
+
+    The robot's planar chain (``TaskSpace.planar_subchain``) moves its tool point round a circle of radius
+    rho whose centre lies at distance r from the chain's base, in the direction ``centre_angle``; the rest
+    of the robot is held at home. The path starts at the circle's point farthest from the base, at rest; the
+    phase rate rises to omega0 over ``ramp_time`` (``ramped_phase``), after which the path repeats every
+    2 pi / |omega0|. Subclasses turn the path into joints.
+
+    Attributes:
+        centre_distance: r, m (Duarte's default case r = 1 m of a 3 m arm).
+        radius: rho, m; must be below r, so the circle does not go round the base.
+        angular_rate: omega0, rad/s (counter-clockwise when positive; Duarte: 3 rad/s).
+        centre_angle: direction of the centre seen from the base, from the plane's x axis, rad.
+        ramp_time: s.
+        cycles: whole cycles after the ramp; the default duration is ramp_time + cycles 2 pi / |omega0|
+            plus a 0.05 s margin.
+    """
+
+    centre_distance: float = 1.0
+    radius: float = 0.5
+    angular_rate: float = 3.0
+    centre_angle: float = 0.0
+    ramp_time: float = 0.5
+    cycles: int = 20
+    duration: float | None = None  # None: the whole cycles plus the ramp
+    task_space: TaskSpace = field(default=None, repr=False)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        """Checks the circle against the chain's reach and finds the start configuration."""
+        subchain = self.task_space.planar_subchain
+        chain = subchain.chain
+        if not 0 < self.radius < self.centre_distance:
+            raise ValueError(
+                f"task parameter 'radius' ({self.radius} m) must be positive and below 'centre_distance' "
+                f"({self.centre_distance} m): a circle round the chain's base turns joint 1 a full turn per cycle"
+            )
+        if self.centre_distance + self.radius >= chain.reach:
+            raise ValueError(
+                f"the circle reaches {self.centre_distance + self.radius} m from the base, beyond the chain's "
+                f"reach of {chain.reach:.6g} m (centre_distance + radius must be below it)"
+            )
+        if self.angular_rate == 0 or int(self.cycles) != self.cycles or self.cycles < 1:
+            raise ValueError(
+                f"angular_rate must be non-zero and cycles a positive integer, got {self.angular_rate}, {self.cycles}"
+            )
+        self._fit = fit_distal_joints(chain, self.centre_distance - self.radius, self.centre_distance + self.radius,
+                                      subchain.chain_angles(self.home), degree=self._fit_degree)  # fmt: skip
+        p, p_dot, p_ddot = self.path(np.zeros(1))
+        q_chain, _, _ = olm_reference(chain, self._fit, subchain.chain_angles(self.home)[0], p, p_dot, p_ddot)
+        self._start = subchain.robot_configurations(q_chain[0], self.home)
+
+    @property
+    def _fit_degree(self) -> int:
+        """Returns the degree of the distal joints' fit (the start configuration is the OLM's)."""
+        return 3
+
+    @property
+    def start(self) -> np.ndarray:
+        """Returns the robot at the path's first point, in the (fitted) maximum-manipulability configuration."""
+        return self._start
+
+    @property
+    def cycle_period(self) -> float:
+        """Returns the time the path takes to repeat after the ramp, 2 pi / |omega0|, s."""
+        return 2 * np.pi / abs(self.angular_rate)
+
+    @property
+    def cycle_start(self) -> float:
+        """Returns the first instant from which the path repeats every ``cycle_period``, s."""
+        return self.ramp_time
+
+    @property
+    def default_duration(self) -> float:
+        """Returns the duration if given, else the ramp plus the whole cycles plus a small margin, s."""
+        if self.duration is not None:
+            return self.duration
+        return self.ramp_time + self.cycles * self.cycle_period + _CYCLE_MARGIN
+
+    def manipulability(self, q: np.ndarray) -> np.ndarray:
+        """Returns the chain's mu = sqrt(det(J J^T)) at robot configurations q, shape (N,), m^2."""
+        return self.task_space.planar_subchain.manipulability(q)
+
+    def path(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Returns the tool point on the circle and its first two time derivatives, each shape (N, 2)."""
+        chain = self.task_space.planar_subchain.chain
+        phi, rate, acceleration = ramped_phase(np.asarray(t, dtype=float), self.angular_rate, self.ramp_time)
+        angle = phi + self.centre_angle
+        radial, tangent = np.c_[np.cos(angle), np.sin(angle)], np.c_[-np.sin(angle), np.cos(angle)]
+        centre = np.asarray(chain.base) + self.centre_distance * np.array(
+            [np.cos(self.centre_angle), np.sin(self.centre_angle)]
+        )
+        rho = self.radius
+        return (centre + rho * radial, rho * tangent * rate[:, None],
+                rho * (tangent * acceleration[:, None] - radial * rate[:, None] ** 2))  # fmt: skip
+
+    def _robot_reference(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> Reference:
+        """Returns the chain's reference embedded in the robot's joints (the others held at home)."""
+        subchain = self.task_space.planar_subchain
+        still = np.zeros_like(self.home)
+        return Reference(subchain.robot_configurations(q, self.home), subchain.robot_configurations(qd, still),
+                         subchain.robot_configurations(qdd, still))  # fmt: skip
+
+
+@dataclass
+class ClosedLoopPseudoinverseCircle(RedundantCircle):
+    """Duarte's CLP ("PMF"): q_dot = J# (p_dot + K e) integrated at the control period; it drifts per cycle.
+
+    The reference is integrated once over the requested instants, which must be evenly spaced (the env's
+    control instants): q_{k+1} = q_k + T qd_k, K = feedback_gain / T (``armbench.envs.redundancy``).
+
+    Attributes:
+        feedback_gain: K T, dimensionless in (0, 2); the default 1 removes the whole task-space error of the
+            linearised loop every period (K = 1000 1/s at T = 1 ms). Duarte gives no gain.
+    """
+
+    name: ClassVar[str] = "clp_circle"
+    description: ClassVar[str] = "Duarte's redundant-arm circle by closed-loop pseudoinverse (drifts per cycle)"
+    feedback_gain: float = 1.0
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns the CLP reference at the evenly spaced times t (from t[0], the path's start)."""
+        t = np.asarray(t, dtype=float)
+        steps = np.diff(t)
+        if len(t) > 1 and (steps.min() <= 0 or np.ptp(steps) > 1e-9 * steps.max()):
+            raise ValueError("clp_circle integrates at the control period: its times must be evenly spaced, increasing")
+        period = float(steps[0]) if len(t) > 1 else 1.0
+        p, p_dot, _ = self.path(t)
+        chain = self.task_space.planar_subchain.chain
+        start = self.task_space.planar_subchain.chain_angles(self.start)
+        q, qd, qdd = _remembered(
+            ("clp", chain, start.tobytes(), p.tobytes(), p_dot.tobytes(), period, self.feedback_gain),
+            lambda: clp_reference(chain, start, p, p_dot, period, self.feedback_gain),
+        )
+        return self._robot_reference(q, qd, qdd)
+
+
+@dataclass
+class ManipulabilityOptimalCircle(RedundantCircle):
+    """Duarte's OLM ("MMA"): distal joints fitted to max-mu as polynomials of r, joints 1-2 by 2R IK; periodic.
+
+    The maximum-manipulability distal joints are computed over the circle's radial span [r - rho, r + rho],
+    on the branch of the robot's home, and fitted by least squares (``armbench.envs.redundancy``); q and its
+    derivatives are then exact functions of the path.
+
+    Attributes:
+        fit_degree: degree of the polynomials in r (Duarte's 3R and 5R fits are cubics).
+    """
+
+    name: ClassVar[str] = "olm_circle"
+    description: ClassVar[str] = "Duarte's redundant-arm circle by fitted max-manipulability joints (repeatable)"
+    fit_degree: int = 3
+
+    @property
+    def _fit_degree(self) -> int:
+        """Returns the requested degree of the fit."""
+        return int(self.fit_degree)
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns the OLM reference and its exact derivatives at times t."""
+        subchain = self.task_space.planar_subchain
+        q1_start = subchain.chain_angles(self.start)[0]
+        q, qd, qdd = olm_reference(subchain.chain, self._fit, q1_start, *self.path(t))
+        return self._robot_reference(q, qd, qdd)
+
+
+# The CLP references already integrated in this process: a benchmark runs the same one for every controller
+# and scenario.
+_REMEMBERED: OrderedDict[tuple, tuple[np.ndarray, ...]] = OrderedDict()
+
+
+def _remembered(key: tuple, compute) -> tuple[np.ndarray, ...]:
+    """Returns compute(), memoised on key (the newest few kept), as fresh copies."""
+    if key not in _REMEMBERED:
+        _REMEMBERED[key] = tuple(np.asarray(a) for a in compute())
+        if len(_REMEMBERED) > _SOLVED_PATHS_KEPT:
+            _REMEMBERED.popitem(last=False)
+    _REMEMBERED.move_to_end(key)
+    return tuple(a.copy() for a in _REMEMBERED[key])
+
+
+def task_is_supported(cls: type[Task], task_space: TaskSpace | None) -> bool:
+    """Returns True when a robot with this task space can run tasks of class cls.
+
+    Cartesian paths need a task space; the redundancy-resolution tasks need its planar chain.
+    """
+    if issubclass(cls, RedundantCircle):
+        return task_space is not None and task_space.planar_subchain is not None
+    return task_space is not None or not issubclass(cls, CartesianPath)
+
+
 TASKS: dict[str, type[Task]] = {
     cls.name: cls
-    for cls in (SetPointStep, QuinticPointToPoint, JointSinusoid, CartesianSetPoint, CartesianCircle, CartesianLine)
+    for cls in (SetPointStep, QuinticPointToPoint, JointSinusoid, CartesianSetPoint, CartesianCircle, CartesianLine,
+                ClosedLoopPseudoinverseCircle, ManipulabilityOptimalCircle)
 }
 
 
@@ -355,6 +554,11 @@ def make_task(
     if unknown:
         raise ValueError(f"unknown parameter(s) {unknown} for task {name!r}; valid parameters: {valid}")
     home = np.asarray(home, dtype=float).copy()
+    if issubclass(cls, RedundantCircle):
+        if not task_is_supported(cls, task_space):
+            raise ValueError(f"task {name!r} needs a planar revolute chain (TaskSpace.planar_subchain), which "
+                             "this robot does not have")  # fmt: skip
+        return cls(home=home, task_space=task_space, **merged)
     if issubclass(cls, CartesianPath):
         if task_space is None:
             raise ValueError(f"task {name!r} needs a Cartesian task space, which this robot does not have")

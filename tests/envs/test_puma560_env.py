@@ -6,9 +6,13 @@ import pytest
 
 from armbench.benchmarks.episode import RunConfig, run_episode
 from armbench.controllers import controller_names, make_controller
-from armbench.envs import TASKS, ArmEnv
+from armbench.envs import ArmEnv
 from armbench.envs.kinematics import puma560
 from armbench.envs.robots import get_robot
+from armbench.envs.tasks import TASKS, task_is_supported
+
+# The PUMA has no planar redundant chain, so it runs every task but the redundancy-resolution circles.
+PUMA_TASKS = [name for name, cls in TASKS.items() if task_is_supported(cls, get_robot("puma560").task_space)]
 
 QR = [0.0, np.pi / 2, -np.pi / 2, 0.0, 0.0, 0.0]
 QR_TO_QN = {"start_configuration": QR, "offset": 0.0}  # the step's goal is home = qn
@@ -34,7 +38,7 @@ def test_pd_gravity_with_friction_stops_inside_the_coulomb_dead_band():
 
 
 @pytest.mark.parametrize("controller", controller_names())
-@pytest.mark.parametrize("task", list(TASKS))
+@pytest.mark.parametrize("task", PUMA_TASKS)
 def test_every_controller_runs_every_task_on_the_puma(controller, task):
     """Half a second of each law on each task: no divergence, finite metrics."""
     result = run_episode(RunConfig("puma560", controller, task, duration=0.5))

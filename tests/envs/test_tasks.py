@@ -5,7 +5,7 @@ import pytest
 
 from armbench.envs.kinematics import planar_2r
 from armbench.envs.robots import get_robot
-from armbench.envs.tasks import TASKS, make_task, ramped_phase
+from armbench.envs.tasks import TASKS, make_task, ramped_phase, task_is_supported
 
 ROBOT = get_robot("planar_2r")
 HOME = np.array([-np.pi / 4, np.pi / 2])
@@ -108,8 +108,10 @@ def test_unreachable_path_is_an_error_naming_the_point():
 
 
 def test_every_task_has_a_description_and_default_duration():
-    """Listings and episode lengths rely on both."""
+    """Listings and episode lengths rely on both (the 3R stands in for tasks the 2R cannot run)."""
+    three_r = get_robot("planar_3r")
     for name, cls in TASKS.items():
         assert cls.description
-        task = make_task(name, HOME, ROBOT.task_space, ROBOT.task_defaults.get(name))
+        robot, home = (ROBOT, HOME) if task_is_supported(cls, ROBOT.task_space) else (three_r, [1.0, -0.8, -1.1])
+        task = make_task(name, np.array(home), robot.task_space, robot.task_defaults.get(name))
         assert task.default_duration > 0
