@@ -17,12 +17,14 @@ import mujoco
 import numpy as np
 
 import armbench
+from armbench.benchmarks.drift import drift_metrics
 from armbench.benchmarks.metrics import episode_metrics
 from armbench.controllers import make_controller
 from armbench.controllers.base import Observation
 from armbench.dynamics import DynamicsModel, perturbed_robot_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
+from armbench.envs.tasks import RedundantCircle
 
 # Stream of the seed that perturbs the controller's model, kept apart from the env's own stream.
 _MODEL_ERROR_STREAM = 1
@@ -231,6 +233,9 @@ def run_episode(
         env.torque_limit, history.act_time, env.control_period, env.joint_speed_limit,
         history.loop_closure_error,
     )  # fmt: skip
+    if isinstance(env.task, RedundantCircle):  # a cyclic path: do the joints repeat too?
+        metrics.update(drift_metrics(history.t, history.q, history.qd, history.q_ref, history.qd_ref,
+                                     env.task.cycle_period, env.task.cycle_start, env.task.manipulability))  # fmt: skip
     if recorder is not None:
         recorder.close(summary={"metrics": metrics, "diverged": diverged, "reason": reason, "steps": steps})
     env.close()

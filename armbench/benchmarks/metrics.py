@@ -130,4 +130,10 @@ METRIC_UNITS: Mapping[str, str] = {
     "act_time_ratio": "-",
     "speed_violation_ratio": "-",
     "max_loop_closure_error": "m",
+    # Cyclic (redundancy-resolution) tasks only: armbench.benchmarks.drift.
+    "drift": "rad",
+    "drift_max": "rad",
+    "tracked_drift": "rad",
+    "qd_dc": "rad/s",
+    "mean_manipulability": "m^2",
 }

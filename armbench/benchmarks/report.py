@@ -22,6 +22,7 @@ _TABLE_COLUMNS = [
     ("peak_torque", "peak torque", 1.0),
     ("saturation_ratio", "saturated", 1.0),
     ("act_time_mean", "act µs", 1e6),
+    ("drift", "drift/cycle", 1.0),
 ]
 
 
