@@ -542,8 +542,9 @@ def make_task(
         params: the user's overrides.
 
     Raises:
-        ValueError: for an unknown task or parameter (the message lists the valid ones), or a Cartesian
-            task on a robot without a task space.
+        ValueError: for an unknown task or parameter (the message lists the valid ones), a Cartesian
+            task on a robot without a task space, or a redundancy-resolution task on one without a planar
+            chain.
     """
     if name not in TASKS:
         raise ValueError(f"unknown task {name!r}; valid tasks: {', '.join(sorted(TASKS))}")
