@@ -7,18 +7,35 @@ kinematics, so ``armbench run``, the suites and ``armbench replay`` report one s
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from functools import cached_property
+from typing import Any, NamedTuple
 
 import mujoco
 import numpy as np
 
+from armbench.benchmarks.drift import drift_metrics
 from armbench.benchmarks.loop import History
 from armbench.dynamics import parameter_scale, robot_model_for
 from armbench.dynamics.closure import ClosureSolver, actuated_dofs
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.robots import ROBOTS
-from armbench.envs.tasks import TASKS, CartesianPath
+from armbench.envs.tasks import TASKS, CartesianPath, RedundantCircle, make_task
+
+
+class Cycle(NamedTuple):
+    """The repetition of a cyclic task (Duarte's redundancy-resolution circles).
+
+    Attributes:
+        period: the path's period, s.
+        start: the instant from which it repeats, s.
+        manipulability: configurations, shape (N, n) -> Yoshikawa's mu, shape (N,), m^2.
+    """
+
+    period: float
+    start: float
+    manipulability: Callable[[np.ndarray], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -44,6 +61,7 @@ class EpisodeRecord:
         true_parameters: the plant's parameter vector in the controller model's layout, or None when the
             plant has parts the model has not (a payload) or the law estimates no parameters.
         parameter_scale: the natural size of each parameter (for relative errors), same shape, or None.
+        cycle: the task's repetition, for the drift metrics of cyclic tasks, or None.
     """
 
     t: np.ndarray
@@ -66,6 +84,14 @@ class EpisodeRecord:
     signals: dict[str, np.ndarray] = field(default_factory=dict)
     true_parameters: np.ndarray | None = None
     parameter_scale: np.ndarray | None = None
+    cycle: Cycle | None = None
+
+    @cached_property
+    def drift(self) -> dict[str, float]:
+        """Returns the repeatability metrics of a cyclic task (``armbench.benchmarks.drift``), else {}."""
+        if self.cycle is None:
+            return {}
+        return drift_metrics(self.t, self.q, self.qd, self.q_ref, self.qd_ref, *self.cycle)
 
     @property
     def revolute(self) -> np.ndarray:
@@ -96,7 +122,7 @@ def from_history(history: History, env: ArmEnv, model: Any = None) -> EpisodeRec
     qpos_ref = reference_configurations(plant, env.joint_names, env.qpos_index, history.qpos[:1], history.q_ref)
     return _record(
         history, plant, env.robot.end_effector_site, env.joint_units, env.joint_speed_limit, env.control_period,
-        env.task.name, _tracks_orientation(env.robot.name), qpos_ref, model,
+        env.task.name, _tracks_orientation(env.robot.name), qpos_ref, model, _cycle(env.task),
     )  # fmt: skip
 
 
@@ -109,6 +135,7 @@ def from_arrays(
     task: str,
     robot: str | None,
     model: Any = None,
+    task_params: dict[str, Any] | None = None,
 ) -> EpisodeRecord:
     """Returns the record of a logged episode, rebuilt from its arrays and its attached plant.
 
@@ -121,6 +148,7 @@ def from_arrays(
         task: the task's name.
         robot: the robot's name; a robot armbench knows supplies its speed limits and tool site.
         model: the controller's dynamics model, if the log has it.
+        task_params: the task's parameters as the run was given them (for the repetition of a cyclic task).
     """
     spec = ROBOTS.get(robot) if robot else None
     site = spec.end_effector_site if spec is not None else "end_effector"
@@ -128,14 +156,18 @@ def from_arrays(
     joint_ids = [plant.joint(name).id for name in joints]
     qpos_index = plant.jnt_qposadr[joint_ids]
     qpos_ref = reference_configurations(plant, joints, qpos_index, history.qpos[:1], history.q_ref)
+    cycle = None
+    if spec is not None and isinstance(TASKS.get(task), type) and issubclass(TASKS[task], RedundantCircle):
+        home = plant.key(spec.home_key).qpos[qpos_index]
+        cycle = _cycle(make_task(task, home, spec.task_space, spec.task_defaults.get(task), task_params))
     return _record(history, plant, site, tuple(joint_units), speed_limit, control_period, task,
-                   spec is not None and _tracks_orientation(robot), qpos_ref, model)  # fmt: skip
+                   spec is not None and _tracks_orientation(robot), qpos_ref, model, cycle)  # fmt: skip
 
 
 def _record(
     history: History, plant: mujoco.MjModel, site: str, joint_units: tuple[str, ...],
     speed_limit: np.ndarray | None, control_period: float, task: str, orientation: bool,
-    qpos_ref: np.ndarray, model: Any,
+    qpos_ref: np.ndarray, model: Any, cycle: Cycle | None,
 ) -> EpisodeRecord:  # fmt: skip
     """Returns the record: the samples plus the tool poses along the episode and along the reference."""
     site_id = mujoco.mj_name2id(plant, mujoco.mjtObj.mjOBJ_SITE, site)
@@ -150,8 +182,15 @@ def _record(
         torque_limit=np.abs(plant.actuator_ctrlrange).max(axis=1), speed_limit=speed_limit,
         control_period=control_period, task=task, tool_position=position, tool_position_ref=position_ref,
         tool_rotation=rotation if orientation else None, tool_rotation_ref=rotation_ref if orientation else None,
-        signals=history.signals, true_parameters=true_parameters, parameter_scale=scale,
+        signals=history.signals, true_parameters=true_parameters, parameter_scale=scale, cycle=cycle,
     )  # fmt: skip
+
+
+def _cycle(task: Any) -> Cycle | None:
+    """Returns a cyclic task's repetition (None for the others)."""
+    if not isinstance(task, RedundantCircle):
+        return None
+    return Cycle(task.cycle_period, task.cycle_start, task.manipulability)
 
 
 def _tracks_orientation(robot: str) -> bool:

@@ -426,6 +426,22 @@ def _loop_closure(record: EpisodeRecord) -> float | None:
     return None if np.isnan(gap).all() else float(np.nanmax(gap))
 
 
+
+# -- cyclic tasks (Duarte's redundancy resolution) ---------------------------------------------------------
+
+
+def _register_drift(name: str, unit: str, description: str) -> None:
+    """Registers one of ``armbench.benchmarks.drift.drift_metrics``' values as a metric of cyclic tasks."""
+    metric(name, unit, description)(lambda record: record.drift.get(name))
+
+
+_register_drift("drift", "rad", "cyclic tasks: the reference's mean joint-space distance between successive cycles")
+_register_drift("drift_max", "rad", "cyclic tasks: the reference's largest joint-space drift in one cycle")
+_register_drift("tracked_drift", "rad", "cyclic tasks: the plant's mean joint-space drift per cycle")
+_register_drift("qd_dc", "rad/s", "cyclic tasks: the largest DC term of a reference joint rate's spectrum")
+_register_drift("mean_manipulability", "m^2", "cyclic tasks: Yoshikawa's manipulability of the reference, "
+                "averaged over the cycles")  # fmt: skip
+
 def format_metrics(metrics: dict[str, float | list[float]]) -> list[str]:
     """Returns one line per metric, ``  name  value unit``, for ``armbench run`` and ``armbench replay``."""
     lines = []

@@ -122,8 +122,9 @@ def log_record(log: RunLog, limits: Limits | None = None) -> EpisodeRecord:
                              f"{log.path}: the attachment 'controller_model.mjb'", limits)
         controller_model = robot_model_for(mjb, joints)
     try:
+        task_params = meta.get("task_params") if isinstance(meta.get("task_params"), dict) else {}
         return from_arrays(history, plant, joints, units, float(meta.get("control_period", np.nan)),
-                           str(meta.get("task", "")), meta.get("robot"), controller_model)  # fmt: skip
+                           str(meta.get("task", "")), meta.get("robot"), controller_model, task_params)  # fmt: skip
     except (KeyError, ValueError) as error:  # a joint or site the attached plant does not have
         raise LogReadError(f"{log.path}: the log's arrays do not fit its plant: {error}") from error
 

@@ -25,6 +25,8 @@ payload = ["sinusoid", "circle"]
 
 [scenario_robots]         # optional: a scenario runs only on these robots (default: the suite's robots)
 simplified_model = ["puma560"]
+[robot_tasks]             # optional: a robot runs these tasks instead of the suite's
+planar_3r = ["clp_circle", "olm_circle"]
 ```
 
 A scenario that gives the controller a simplified model (``Scenario.simplified_model``) must be limited to
@@ -45,7 +47,7 @@ from armbench.controllers import controller_names, get_controller_class
 from armbench.dynamics import SIMPLIFIED_MODELS
 from armbench.envs.robots import ROBOTS, get_robot
 from armbench.envs.scenarios import get_scenario
-from armbench.envs.tasks import TASKS, CartesianPath
+from armbench.envs.tasks import TASKS, task_is_supported
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -54,7 +56,7 @@ else:  # pragma: no cover
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 _SUITE_KEYS = {"name", "description", "robots", "tasks", "scenarios", "seeds", "controllers", "task_params",
-               "duration", "scenario_tasks", "scenario_robots", "baseline", "initial_noise"}  # fmt: skip
+               "duration", "scenario_tasks", "scenario_robots", "robot_tasks", "baseline", "initial_noise"}  # fmt: skip
 DEFAULT_SEEDS = (0, 1, 2, 3, 4)
 _CONTROLLER_KEYS = {"name", "label", "description", "gains"}
 
@@ -94,6 +96,7 @@ class Suite:
     baseline: str | None = None
     initial_noise: float = 0.0
     scenario_robots: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    robot_tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     def episodes(self) -> list[Episode]:
         """Returns every episode of the cross product, in a stable order.
@@ -104,7 +107,7 @@ class Suite:
         """
         episodes = []
         for robot in self.robots:
-            for task in self.tasks or supported_tasks(robot):
+            for task in self.robot_tasks.get(robot) or self.tasks or supported_tasks(robot):
                 for scenario in self.scenarios:
                     if scenario in self.scenario_tasks and task not in self.scenario_tasks[scenario]:
                         continue
@@ -134,9 +137,9 @@ def cell_is_random(scenario: str, initial_noise: float = 0.0) -> bool:
 
 
 def supported_tasks(robot: str) -> list[str]:
-    """Returns the tasks a robot can run (Cartesian paths need a task space)."""
+    """Returns the tasks a robot can run (Cartesian paths need a task space, redundancy tasks a planar chain)."""
     spec = get_robot(robot)
-    return [name for name, cls in TASKS.items() if spec.task_space is not None or not issubclass(cls, CartesianPath)]
+    return [name for name, cls in TASKS.items() if task_is_supported(cls, spec.task_space)]
 
 
 def suite_names() -> list[str]:
@@ -207,6 +210,11 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
     if not (initial_noise >= 0 and initial_noise < float("inf")):
         raise ValueError(f"suite key 'initial_noise' must be a finite number >= 0, got {raw['initial_noise']!r}")
     scenario_robots = _scenario_robots(raw.get("scenario_robots", {}), robots, scenarios)
+    robot_tasks = {}
+    for robot, names in raw.get("robot_tasks", {}).items():
+        if robot not in robots:
+            raise ValueError(f"robot_tasks names {robot!r}, which is not in the suite's robots {list(robots)}")
+        robot_tasks[robot] = _names(names, f"tasks of robot {robot!r}", supported_tasks(robot))
     return Suite(
         name=check_name(str(raw.get("name", default_name))),
         description=str(raw.get("description", "")),
@@ -221,6 +229,7 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
         baseline=baseline,
         initial_noise=initial_noise,
         scenario_robots=scenario_robots,
+        robot_tasks=robot_tasks,
     )
 
 

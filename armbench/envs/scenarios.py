@@ -353,6 +353,11 @@ SCENARIOS: dict[str, Scenario] = {
             "controller's model is Table 2.2's pruned terms with constants fitted to this PUMA (pruning error only)",
             simplified_variant=2,
         ),
+        Scenario(
+            "sampling_1ms",
+            "control sampled every 1 ms (Duarte's step; Sasaki's arm, whose own period is 22 ms, 22 times faster)",
+            control_period=0.001,
+        ),
     )
 }
 

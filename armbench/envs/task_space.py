@@ -4,8 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from armbench.envs.redundancy import PlanarSubchain
 
 
 @dataclass(frozen=True)
@@ -22,6 +26,8 @@ class TaskSpace:
         tracks_orientation: True when the path tasks prescribe the tool's orientation too (an angle
             coordinate, or a spatial arm whose inverse kinematics holds the home orientation), so the tool's
             orientation error is one of the episode's metrics.
+        planar_subchain: the planar revolute chain the redundancy-resolution tasks (``clp_circle``,
+            ``olm_circle``) drive, or None when the robot has none.
     """
 
     coordinates: tuple[str, ...]
@@ -29,6 +35,7 @@ class TaskSpace:
     forward: Callable[[np.ndarray], np.ndarray]
     inverse_path: Callable[[np.ndarray, np.ndarray], np.ndarray]
     tracks_orientation: bool = False
+    planar_subchain: PlanarSubchain | None = None
 
     @property
     def dimension(self) -> int:

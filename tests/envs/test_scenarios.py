@@ -83,7 +83,8 @@ def test_with_level_sets_one_parameter_and_adds_the_kind_at_its_defaults():
     assert with_level("nominal", "delay.periods", 3) == "delay(periods=3)"
     assert with_level("nominal", "model_error.size", 0.0) == "nominal"
     assert with_level("model_error", "model_error.size", 0.5) == "model_error(size=0.5)"
-    assert with_level("sampling_22ms", "sampling.period", 0.001) == "sampling(period=0.001)"
+    assert with_level("sampling_22ms", "sampling.period", 0.002) == "sampling(period=0.002)"
+    assert with_level("sampling_22ms", "sampling.period", 0.001) == "sampling_1ms"  # a preset's level
     assert with_level("friction(scale=0.5)", "friction.scale", 0) == "friction_off"
     assert with_level("payload", "sensor_noise.velocity", 0.05) == "payload+sensor_noise(velocity=0.05)"
     assert with_level("delay(periods=2)", "disturbance.force", 2.0) == "delay(periods=2)+disturbance(force=2.0)"
