@@ -228,6 +228,11 @@ def plot_summary(summary: SweepSummary, path: Path) -> Path:
         axes.fill_between(levels, np.maximum(mean - half, 1e-12), mean + half, color=line.get_color(), alpha=0.2)
     axes.axhline(sweep.threshold, color="k", ls="--", lw=1, label=f"success threshold {sweep.threshold:g}")
     axes.set_yscale("log")
+    # An interval reaching below zero runs off the bottom of the log axis, which is set by the means.
+    means = summary.means[np.isfinite(summary.means) & (summary.means > 0)]
+    if means.size:
+        upper = np.nanmax(summary.means + np.nan_to_num(summary.half_widths))
+        axes.set_ylim(0.3 * min(means.min(), sweep.threshold), 3 * max(upper, sweep.threshold))
     axes.set_xlabel(sweep.vary)
     axes.set_ylabel(f"{sweep.metric} [{METRICS[sweep.metric].unit}]")
     axes.set_title(f"{sweep.robot} / {sweep.task}: mean and 95 % interval over {len(sweep.seeds)} seeds", fontsize=10)
