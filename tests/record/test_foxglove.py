@@ -1,13 +1,15 @@
 """Tests of armbench.record.foxglove: body frames, geometry sizes and quaternion order."""
 
+import hashlib
 import json
+import re
 
+import jsonschema
 import mujoco
 import numpy as np
 import pytest
 
 from armbench.record import foxglove, schemas
-from armbench.record.validation import validate
 
 
 def _entity(scene: dict, frame: str) -> dict:
@@ -138,17 +140,52 @@ def test_fast_tf_encoder_reports_non_finite_poses(model):
     assert not foxglove.FrameTransformsEncoder(model).load(data.xpos, data.xquat)
 
 
-def test_scene_and_tf_validate_against_their_foxglove_schemas(model):
-    """Scene and tf validate against their foxglove schemas."""
+def _violations(instance: dict, schema: dict) -> list[str]:
+    """Returns jsonschema's violations of schema by instance, as 'path: message' strings."""
+    validator = jsonschema.Draft202012Validator(schema)
+    return [f"{error.json_path}: {error.message}" for error in validator.iter_errors(instance)]
+
+
+def test_scene_and_tf_validate_against_foxglove_s_published_schemas(model):
+    """/scene and /tf messages validate against Foxglove's own schemas (the vendored @foxglove/schemas files)."""
     data = mujoco.MjData(model)
+    data.qpos[:] = [0.3, -0.7, 1.1]
     mujoco.mj_forward(model, data)
     scene = json.loads(json.dumps(foxglove.scene_update(model, 2_000_000)))
-    tf = foxglove.frame_transforms(model, data, 2_000_000)
-    assert validate(scene, schemas.scene_update_schema()) == []
-    assert validate(tf, schemas.frame_transforms_schema()) == []
+    encoder = foxglove.FrameTransformsEncoder(model)
+    assert encoder.load(data.xpos, data.xquat)
+    tf = json.loads(encoder.encode(2_000_000))  # what the recorder writes
+    assert schemas.scene_update_schema()["title"] == "foxglove.SceneUpdate"
+    assert schemas.frame_transforms_schema()["title"] == "foxglove.FrameTransforms"
+    assert _violations(scene, schemas.scene_update_schema()) == []
+    assert _violations(tf, schemas.frame_transforms_schema()) == []
+
+
+def test_foxglove_s_schemas_reject_a_drifted_message(model):
+    """A missing field, a wrong type or a negative time each fail Foxglove's schemas (the check can fail)."""
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    tf = foxglove.frame_transforms(model, data, 0)
     tf["transforms"][0]["rotation"].pop("w")
-    assert validate(tf, schemas.frame_transforms_schema()) == [
-        "$.transforms[0].rotation: missing required field 'w'"]
+    assert _violations(tf, schemas.frame_transforms_schema()) == [
+        "$.transforms[0].rotation: 'w' is a required property"]
+    scene = json.loads(json.dumps(foxglove.scene_update(model, 0)))
+    scene["entities"][0]["frame_locked"] = 1
+    scene["entities"][0]["timestamp"]["sec"] = -1
+    assert sorted(_violations(scene, schemas.scene_update_schema())) == [
+        "$.entities[0].frame_locked: 1 is not of type 'boolean'",
+        "$.entities[0].timestamp.sec: -1 is less than the minimum of 0",
+    ]
+
+
+@pytest.mark.parametrize("name", ["FrameTransforms", "SceneUpdate"])
+def test_vendored_foxglove_schemas_are_the_files_their_readme_names(name):
+    """Each vendored schema file has the sha256 its README records (a local edit of Foxglove's file fails)."""
+    readme = (schemas.FOXGLOVE_SCHEMA_DIR / "README.md").read_text()
+    (recorded,) = re.findall(rf"^\| {name}\.json \| `([0-9a-f]{{64}})` \|$", readme, flags=re.MULTILINE)
+    actual = hashlib.sha256((schemas.FOXGLOVE_SCHEMA_DIR / f"{name}.json").read_bytes()).hexdigest()
+    assert actual == recorded
+    assert (schemas.FOXGLOVE_SCHEMA_DIR / "LICENSE").read_text().startswith("MIT License")
 
 
 def test_unnamed_bodies_get_a_frame_id_from_their_index():

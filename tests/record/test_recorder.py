@@ -6,11 +6,11 @@ import math
 import mujoco
 import numpy as np
 import pytest
+import jsonschema
 from mcap.reader import make_reader
 
-from armbench.record import Recorder, read_log
+from armbench.record import Recorder, read_log, schemas
 from armbench.record.scan import scan_mcap
-from armbench.record.validation import validate
 
 from .conftest import CONFIG, METADATA, MODEL_XML, record, run
 
@@ -56,17 +56,26 @@ def test_every_message_validates_against_its_channel_schema(tmp_path, model):
     """Every message validates against its channel schema."""
     record(tmp_path / "run.mcap", model, 100, nan_from=90)
     contents = scan_mcap(tmp_path / "run.mcap")
-    schema_of = {cid: json.loads(contents.schemas[c.schema_id].data)
-                 for cid, c in contents.channels.items()}
+    validator_of = {cid: jsonschema.Draft202012Validator(json.loads(contents.schemas[c.schema_id].data))
+                    for cid, c in contents.channels.items()}
     topics = set()
     for message in contents.messages:
-        errors = validate(json.loads(message.data), schema_of[message.channel_id])
+        errors = [error.message for error in validator_of[message.channel_id].iter_errors(json.loads(message.data))]
         assert errors == [], contents.channels[message.channel_id].topic
         topics.add(contents.channels[message.channel_id].topic)
     assert topics == {*ARMBENCH_TOPICS, "/tf", "/scene"}
     names = {contents.schemas[c.schema_id].name for c in contents.channels.values()}
     assert names == {"armbench.JointState", "armbench.Reference", "armbench.ControllerSignals",
                      "armbench.PlantInfo", "foxglove.FrameTransforms", "foxglove.SceneUpdate"}
+
+
+def test_the_foxglove_topics_carry_foxglove_s_published_schemas(tmp_path, model):
+    """The log's /tf and /scene schemas are Foxglove's own documents (vendored), not a copy written here."""
+    record(tmp_path / "run.mcap", model, 5)
+    contents = scan_mcap(tmp_path / "run.mcap")
+    by_topic = {c.topic: json.loads(contents.schemas[c.schema_id].data) for c in contents.channels.values()}
+    assert by_topic["/tf"] == schemas.foxglove_schema("FrameTransforms")
+    assert by_topic["/scene"] == schemas.foxglove_schema("SceneUpdate")
 
 
 def test_every_armbench_schema_field_has_a_description(tmp_path, model):
