@@ -3,10 +3,10 @@
 import json
 import math
 
+import jsonschema
 import mujoco
 import numpy as np
 import pytest
-import jsonschema
 from mcap.reader import make_reader
 
 from armbench.record import Recorder, read_log, schemas
