@@ -92,7 +92,7 @@ def test_the_first_reset_is_gymnasium_s_seeded_reset_and_equal_seeds_give_equal_
         adapter.close()
     np.testing.assert_array_equal(runs[0][0], gym_obs["q"])
     np.testing.assert_array_equal(runs[0][1], gym_next["q"])
-    for a, b in zip(runs[0], runs[1]):
+    for a, b in zip(runs[0], runs[1], strict=True):
         np.testing.assert_array_equal(a, b)
     assert not np.array_equal(runs[0][0], runs[0][2])  # the second episode continues the seeded stream
     other = make_dm_env("armbench/Planar2R-v0", seed=8, **kwargs)
@@ -128,7 +128,7 @@ class _Diverging(gymnasium.Env):
 
 
 def test_termination_ends_the_episode_with_discount_zero():
-    """terminated (a diverged plant) is dm_env's termination: LAST with discount 0, then a new episode."""
+    """A terminated episode (a diverged plant) is dm_env's termination: LAST with discount 0, then a new episode."""
     adapter = DmEnvAdapter(_Diverging())
     adapter.reset()
     assert adapter.step(np.zeros(1)).mid()
