@@ -105,7 +105,8 @@ def _command_run(args: argparse.Namespace) -> int:
         control_period=args.control_period,
         initial_noise=args.initial_noise,
     )
-    result = run_episode(config, log_path=args.output)
+    sinks = [_live_stream(args.port, args.realtime)] if args.live else []
+    result = run_episode(config, log_path=args.output, sinks=sinks)
     if args.json:
         print(json.dumps({"config": config.to_dict(), "metrics": result.metrics, "diverged": result.diverged,
                           "reason": result.reason, "steps": result.steps, "log": args.output}))  # fmt: skip
@@ -117,6 +118,20 @@ def _command_run(args: argparse.Namespace) -> int:
     if args.output:
         print(f"log written to {args.output}")
     return 0
+
+
+def _live_stream(port: int, realtime: bool):
+    """Returns the factory of the run's live Foxglove stream; it says where to connect (on stderr)."""
+
+    def open_stream(env):
+        from armbench.record.live import LiveStream
+
+        stream = LiveStream(env.model, port=port, realtime=realtime)
+        print(f"armbench: streaming on {stream.url}; in Foxglove: Open connection > Foxglove WebSocket > "
+              f"{stream.url} (the run starts when a client connects)", file=sys.stderr, flush=True)  # fmt: skip
+        return stream
+
+    return open_stream
 
 
 def _command_bench(args: argparse.Namespace) -> int:
@@ -244,6 +259,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--control-period", type=float, help="control period, s (default: the robot's)")
     run.add_argument("--initial-noise", type=float, default=0.0, help="start perturbation half-width")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    run.add_argument("--live", action="store_true",
+                     help="stream the log's topics to Foxglove over WebSocket while running (waits for a client)")
+    run.add_argument("--port", type=int, default=8765, help="--live: the WebSocket port (default: 8765)")
+    run.add_argument("--realtime", action="store_true", help="--live: pace the run to the wall clock")
     run.set_defaults(handler=_command_run)
 
     bench = commands.add_parser("bench", help="run a benchmark suite and write its report")

@@ -6,7 +6,7 @@ import dataclasses
 import hashlib
 import json
 import platform
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,6 +22,7 @@ from armbench.controllers import make_controller
 from armbench.dynamics import DynamicsModel, perturbed_robot_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
+from armbench.record.fanout import fan_out
 
 # Stream of the seed that perturbs the controller's model, kept apart from the env's own stream.
 _MODEL_ERROR_STREAM = 1
@@ -141,6 +142,7 @@ def run_episode(
     log_path: str | Path | None = None,
     plant_model: mujoco.MjModel | None = None,
     controller_model: DynamicsModel | None = None,
+    sinks: Sequence[Callable[[ArmEnv], Any]] = (),
 ) -> EpisodeResult:
     """Runs one episode and returns its metrics and history; optionally logs it to MCAP.
 
@@ -154,11 +156,14 @@ def run_episode(
             replays the logged one); None: build it.
         controller_model: the controller's model to use instead of ``controller_model_for`` (``--verify``
             replays the logged one); None: build it.
+        sinks: further sinks for the steps, each built from the env (``lambda env: LiveStream(env.model)``);
+            they get what the log gets, and are closed like it.
     """
     env = make_env(config, plant_model)
     model = controller_model if controller_model is not None else controller_model_for(env, config)
     controller = make_controller(config.controller, env, config.gains, model=model)
-    recorder = _open_recorder(log_path, env, config, controller, model) if log_path else None
+    extra = [make(env) for make in sinks]
+    recorder = fan_out(_open_recorder(log_path, env, config, controller, model) if log_path else None, *extra)
     loop = ClosedLoop(env, controller, recorder)
     try:
         history = loop.run(seed=config.seed)
