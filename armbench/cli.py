@@ -1,4 +1,4 @@
-"""The ``armbench`` command: list | gains | run | bench | replay | overhead."""
+"""The ``armbench`` command: list | gains | run | view | bench | replay | overhead | capability."""
 
 from __future__ import annotations
 
@@ -134,6 +134,18 @@ def _live_stream(port: int, realtime: bool):
     return open_stream
 
 
+def _command_view(args: argparse.Namespace) -> int:
+    """Opens MuJoCo's viewer with the controller driving the robot and the reference drawn as a ghost."""
+    from armbench.benchmarks.episode import RunConfig
+    from armbench.benchmarks.viewer import view
+
+    config = RunConfig(robot=args.robot, controller=args.controller, task=args.task, scenario=args.scenario,
+                       seed=args.seed, gains=_key_values(args.gain, "--gain"),
+                       task_params=_key_values(args.task_param, "--task-param"), duration=args.duration)  # fmt: skip
+    view(config, report=lambda line: print(line, flush=True))
+    return 0
+
+
 def _command_bench(args: argparse.Namespace) -> int:
     """Runs a suite, then writes its markdown report and plots."""
     from armbench.benchmarks.report import write_markdown, write_plots
@@ -264,6 +276,19 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--port", type=int, default=8765, help="--live: the WebSocket port (default: 8765)")
     run.add_argument("--realtime", action="store_true", help="--live: pace the run to the wall clock")
     run.set_defaults(handler=_command_run)
+
+    viewer = commands.add_parser("view", help="watch a controller drive a robot in MuJoCo's interactive viewer")
+    viewer.add_argument("robot", help="robot name (armbench list)")
+    viewer.add_argument("-c", "--controller", required=True, help="controller name")
+    viewer.add_argument("-t", "--task", default="step", help="task name (default: step)")
+    viewer.add_argument("-s", "--scenario", default="nominal", help="plant scenario (default: nominal)")
+    viewer.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a gain; a comma list gives one value per joint (repeatable)")  # fmt: skip
+    viewer.add_argument("--task-param", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a task parameter (repeatable)")  # fmt: skip
+    viewer.add_argument("--duration", type=float, help="episode length, s (default: the task's)")
+    viewer.add_argument("--seed", type=int, default=0)
+    viewer.set_defaults(handler=_command_view)
 
     bench = commands.add_parser("bench", help="run a benchmark suite and write its report")
     bench.add_argument("--suite", default="default", help="a shipped suite name or a TOML file")
