@@ -1,4 +1,7 @@
-"""The ``armbench`` command: list | gains | run | bench | replay | overhead | statistics."""
+"""The ``armbench`` command.
+
+Subcommands: list, gains, run, view, bench, sweep, replay, overhead, capability, statistics.
+"""
 
 from __future__ import annotations
 
@@ -127,7 +130,8 @@ def _command_run(args: argparse.Namespace) -> int:
         control_period=args.control_period,
         initial_noise=args.initial_noise,
     )
-    result = run_episode(config, log_path=args.output)
+    sinks = [_live_stream(args.port, args.realtime)] if args.live else []
+    result = run_episode(config, log_path=args.output, sinks=sinks)
     if args.json:
         print(strict_json({"config": config.to_dict(), "metrics": result.metrics, "diverged": result.diverged,
                            "reason": result.reason, "steps": result.steps, "log": args.output}))  # fmt: skip
@@ -137,6 +141,32 @@ def _command_run(args: argparse.Namespace) -> int:
     print("\n".join(format_metrics(result.metrics)))
     if args.output:
         print(f"log written to {args.output}")
+    return 0
+
+
+def _live_stream(port: int, realtime: bool):
+    """Returns the factory of the run's live Foxglove stream; it says where to connect (on stderr)."""
+
+    def open_stream(env):
+        from armbench.record.live import LiveStream
+
+        stream = LiveStream(env.model, port=port, realtime=realtime)
+        print(f"armbench: streaming on {stream.url}; in Foxglove: Open connection > Foxglove WebSocket > "
+              f"{stream.url} (the run starts when a client connects)", file=sys.stderr, flush=True)  # fmt: skip
+        return stream
+
+    return open_stream
+
+
+def _command_view(args: argparse.Namespace) -> int:
+    """Opens MuJoCo's viewer with the controller driving the robot and the reference drawn as a ghost."""
+    from armbench.benchmarks.episode import RunConfig
+    from armbench.benchmarks.viewer import view
+
+    config = RunConfig(robot=args.robot, controller=args.controller, task=args.task, scenario=args.scenario,
+                       seed=args.seed, gains=_key_values(args.gain, "--gain"),
+                       task_params=_key_values(args.task_param, "--task-param"), duration=args.duration)  # fmt: skip
+    view(config, report=lambda line: print(line, flush=True))
     return 0
 
 
@@ -338,7 +368,24 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--control-period", type=float, help="control period, s (default: the robot's)")
     run.add_argument("--initial-noise", type=float, default=0.0, help="start perturbation half-width")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    run.add_argument("--live", action="store_true",
+                     help="stream the log's topics to Foxglove over WebSocket while running (waits for a client)")
+    run.add_argument("--port", type=int, default=8765, help="--live: the WebSocket port (default: 8765)")
+    run.add_argument("--realtime", action="store_true", help="--live: pace the run to the wall clock")
     run.set_defaults(handler=_command_run)
+
+    viewer = commands.add_parser("view", help="watch a controller drive a robot in MuJoCo's interactive viewer")
+    viewer.add_argument("robot", help="robot name (armbench list)")
+    viewer.add_argument("-c", "--controller", required=True, help="controller name")
+    viewer.add_argument("-t", "--task", default="step", help="task name (default: step)")
+    viewer.add_argument("-s", "--scenario", default="nominal", help="plant scenario (default: nominal)")
+    viewer.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a gain; a comma list gives one value per joint (repeatable)")  # fmt: skip
+    viewer.add_argument("--task-param", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a task parameter (repeatable)")  # fmt: skip
+    viewer.add_argument("--duration", type=float, help="episode length, s (default: the task's)")
+    viewer.add_argument("--seed", type=int, default=0)
+    viewer.set_defaults(handler=_command_view)
 
     bench = commands.add_parser("bench", help="run a benchmark suite and write its report")
     bench.add_argument("--suite", default="default", help="a shipped suite name or a TOML file")
