@@ -60,7 +60,8 @@ def main(argv=None) -> dict:
             print(f"  spectral radius, {label} = {spectral_radius(gains['kp'], gains['kd'], seconds):.3f}")
             print(f"  RMS error, {label} = {result.metrics['rms_error_rad']:.2e} rad")
             print(f"  torque saturation ratio, {label} = {result.metrics['saturation_ratio']:.3f}")
-    ratio = results["22 ms, default gains"].metrics["rms_error_rad"] / results["1 ms, default gains"].metrics["rms_error_rad"]
+    slow, fast = results["22 ms, default gains"], results["1 ms, default gains"]
+    ratio = slow.metrics["rms_error_rad"] / fast.metrics["rms_error_rad"]
     print(f"  error ratio 22 ms / 1 ms, default gains = {ratio:.1f}")
     ax.set_xlabel("time, s")
     ax.set_ylabel("|q_ref - q|, rad")
