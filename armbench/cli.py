@@ -59,6 +59,7 @@ def strict_json(value: Any) -> str:
 
 def _command_list(args: argparse.Namespace) -> int:
     """Prints the robots, controllers, tasks, scenarios and suites."""
+    from armbench.benchmarks.metrics import METRICS
     from armbench.benchmarks.suite import suite_names, supported_tasks
     from armbench.controllers import controller_names, gain_names, get_controller_class
     from armbench.envs.robots import ROBOTS
@@ -85,6 +86,9 @@ def _command_list(args: argparse.Namespace) -> int:
         for name, info in kind.parameters.items():
             default = f"default {info.default!r}"
             print(f"      {name:<14} {info.unit:<24} {info.range_text:<12} {default:<15} {info.description}")
+    print("metrics (a metric that does not apply to an episode is absent):")
+    for entry in METRICS.values():
+        print(f"  {entry.name:<32} {entry.unit:<9} {entry.description}")
     print("suites:")
     for name in suite_names():
         print(f"  {name}")

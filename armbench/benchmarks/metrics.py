@@ -324,21 +324,24 @@ metric("steady_state_error_m", "m", "largest |goal - mean of the last 10 % of th
 # -- effort -----------------------------------------------------------------------------------------------
 
 
-def _torque(record: EpisodeRecord, unit: str) -> np.ndarray | None:
-    """Returns the applied torques of the revolute joints (unit "N m") or forces of the prismatic ones ("N")."""
-    joint_unit = "rad" if unit == "N m" else "m"
-    mask = np.array([u == joint_unit for u in record.joint_units])
-    return record.tau[:, mask] if mask.any() else None
+def _register_efforts(joint_unit: str, name: str, unit: str, joints: str) -> None:
+    """Registers the RMS and peak torques (revolute joints, N m) or forces (prismatic joints, N)."""
+
+    def of(reduce: Callable[[np.ndarray], float]) -> Callable[[EpisodeRecord], float | None]:
+        def compute(record: EpisodeRecord) -> float | None:
+            mask = np.array([u == joint_unit for u in record.joint_units])
+            return reduce(record.tau[:, mask]) if mask.any() else None
+
+        return compute
+
+    suffix = unit.replace(" ", "")
+    metric(f"rms_{name}_{suffix}", unit, f"RMS {name} of the {joints}")(of(rms))
+    metric(f"peak_{name}_{suffix}", unit, f"largest absolute {name} of the {joints}")(
+        of(lambda tau: float(np.max(np.abs(tau)))))  # fmt: skip
 
 
-metric("rms_torque_Nm", "N m", "RMS torque of the revolute joints")(
-    lambda r: None if (tau := _torque(r, "N m")) is None else rms(tau))
-metric("rms_force_N", "N", "RMS force of the prismatic joints")(
-    lambda r: None if (force := _torque(r, "N")) is None else rms(force))
-metric("peak_torque_Nm", "N m", "largest absolute torque of a revolute joint")(
-    lambda r: None if (tau := _torque(r, "N m")) is None else float(np.max(np.abs(tau))))
-metric("peak_force_N", "N", "largest absolute force of a prismatic joint")(
-    lambda r: None if (force := _torque(r, "N")) is None else float(np.max(np.abs(force))))  # fmt: skip
+_register_efforts("rad", "torque", "N m", "revolute joints")
+_register_efforts("m", "force", "N", "prismatic joints")
 
 
 @metric("rms_torque_per_joint", "N m or N", "RMS torque of each joint, N m (N for prismatic joints)")
