@@ -186,7 +186,7 @@ def _command_bench(args: argparse.Namespace) -> int:
     failed = [row for row in rows if row.get("error")]
     diverged = [row for row in rows if row.get("diverged") == "True"]
     print(f"{len(rows)} episodes ({len(diverged)} diverged, {len(failed)} failed): {csv_path}, {report}")
-    for path in plots:
+    for path in plots.values():
         print(f"plot: {path}")
     for row in failed:
         print(f"FAILED {row['robot']} {row['controller']} {row['task']} {row['scenario']} seed {row['seed']}: "

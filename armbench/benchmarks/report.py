@@ -23,6 +23,7 @@ import numpy as np  # noqa: E402
 from armbench.benchmarks.comparison import mean_interval, paired_comparison  # noqa: E402
 from armbench.benchmarks.metrics import METRICS  # noqa: E402
 from armbench.benchmarks.suite import Suite  # noqa: E402
+from armbench.benchmarks.table import Cell, Table, mark_best, markdown_table, transpose  # noqa: E402
 from armbench.envs.tasks import TASKS, CartesianPath  # noqa: E402
 
 SET_POINT_METRICS = (("overshoot", "overshoot %"), ("settling_time", "settling s"),
@@ -85,78 +86,64 @@ def _format(value: float) -> str:
     return f"{value:.2e}" if 0 < abs(value) < 0.01 else f"{value:.3g}"
 
 
-def _cell(values: np.ndarray) -> tuple[str, float]:
-    """Returns a table cell (mean ± half width, or D when any seed diverged) and the mean for ranking."""
+def _cell(values: np.ndarray) -> Cell:
+    """Returns a table cell: mean ± half width (or D when any seed diverged), sorted by the mean."""
     if not len(values):
-        return "", float("nan")
+        return Cell("", float("nan"))
     if np.isnan(values).any():
-        return f"D ({int(np.isnan(values).sum())}/{len(values)})", float("nan")
+        return Cell(f"D ({int(np.isnan(values).sum())}/{len(values)})", float("nan"))
     interval = mean_interval(values)
     if interval.count == 1:
-        return f"{_format(interval.mean)}¹", interval.mean
-    return f"{_format(interval.mean)} ± {_format(interval.half_width)}", interval.mean
+        return Cell(f"{_format(interval.mean)}¹", interval.mean)
+    return Cell(f"{_format(interval.mean)} ± {_format(interval.half_width)}", interval.mean)
 
 
-def _table(cells: _Cells, columns: list[tuple[str, str, str]], title: str, note: str) -> list[str]:
-    """Returns a markdown table: a row per law, a column per (scenario, task, metric); bold = lowest mean."""
+def _table(cells: _Cells, columns: list[tuple[str, str, str]], anchor: str, title: str, note: str) -> list[Table]:
+    """Returns a table (none without columns): a row per law, a column per (scenario, task, metric); best = lowest."""
     if not columns:
         return []
-    means = np.full((len(cells.labels), len(columns)), np.nan)
-    texts = [["" for _ in columns] for _ in cells.labels]
-    for i, label in enumerate(cells.labels):
-        for j, (scenario, task, key) in enumerate(columns):
-            texts[i][j], means[i, j] = _cell(cells.values(label, (scenario, task), key)[0])
-    header = [f"{scenario}<br>{task}<br>{METRICS[key].unit if key in METRICS else key}" for scenario, task, key in
-              columns]  # fmt: skip
-    lines = [f"#### {title}", "", note, "", "| controller | " + " | ".join(header) + " |",
-             "|---|" + "---|" * len(columns)]  # fmt: skip
-    for j in range(len(columns)):
-        if not np.isnan(means[:, j]).all():
-            best = int(np.nanargmin(means[:, j]))
-            texts[best][j] = f"**{texts[best][j]}**"
-    lines += [f"| {label} | " + " | ".join(texts[i]) + " |" for i, label in enumerate(cells.labels)]
-    return lines + [""]
+    values = mark_best([[_cell(cells.values(label, (s, t), key)[0]) for label in cells.labels] for s, t, key in
+                          columns])  # fmt: skip
+    header = [("controller",)] + [(s, t, METRICS[key].unit if key in METRICS else key) for s, t, key in columns]
+    return [Table(anchor, title, note, tuple(header), transpose([[Cell(label) for label in cells.labels], *values]))]
 
 
-def _comparison_table(cells: _Cells, columns: list[tuple[str, str, str]]) -> list[str]:
-    """Returns the paired comparison of every law with the baseline on the tracking columns."""
+def _ratio_cell(cells: _Cells, label: str, column: tuple[str, str, str]) -> Cell:
+    """Returns the paired comparison of a law with the baseline in one column, sorted by the ratio."""
+    scenario, task, key = column
+    law, law_seeds = cells.values(label, (scenario, task), key)
+    reference, reference_seeds = cells.values(cells.baseline_label, (scenario, task), key)
+    common = sorted(set(law_seeds) & set(reference_seeds))
+    if not common:
+        return Cell("", float("nan"))
+    law_values = np.array([law[law_seeds.index(seed)] for seed in common])
+    reference_values = np.array([reference[reference_seeds.index(seed)] for seed in common])
+    try:
+        result = paired_comparison(law_values, reference_values)
+    except ValueError:
+        return Cell("D", float("nan"))
+    if result.count == 1:
+        return Cell(f"{_format(result.ratio)}¹", result.ratio)
+    return Cell(f"{_format(result.ratio)} [{_format(result.ratio_low)}, {_format(result.ratio_high)}], wins "
+                f"{result.win_rate:.0%}", result.ratio)  # fmt: skip
+
+
+def _comparison_table(cells: _Cells, columns: list[tuple[str, str, str]]) -> list[Table]:
+    """Returns the paired comparison of every law with the baseline on the tracking columns (none without one)."""
     base = cells.baseline_label
     if base is None or not columns:
         return []
-    lines = [f"#### Against `{base}`, paired on the same seeds", "",
-             "Geometric mean over the seeds of the law's value / the baseline's, with its 95 % interval when there "
-             "are several seeds, and the win rate (seeds on which the law is better); below 1: better.", "",
-             "| controller | " + " | ".join(f"{s}<br>{t}" for s, t, _ in columns) + " |",
-             "|---|" + "---|" * len(columns)]  # fmt: skip
-    for label in cells.labels:
-        if label == base:
-            continue
-        cells_text = []
-        for scenario, task, key in columns:
-            law, law_seeds = cells.values(label, (scenario, task), key)
-            reference, reference_seeds = cells.values(base, (scenario, task), key)
-            common = sorted(set(law_seeds) & set(reference_seeds))
-            if not common:
-                cells_text.append("")
-                continue
-            law_values = np.array([law[law_seeds.index(seed)] for seed in common])
-            reference_values = np.array([reference[reference_seeds.index(seed)] for seed in common])
-            try:
-                result = paired_comparison(law_values, reference_values)
-            except ValueError:
-                cells_text.append("D")
-                continue
-            if result.count == 1:
-                cells_text.append(f"{_format(result.ratio)}¹")
-            else:
-                cells_text.append(f"{_format(result.ratio)} [{_format(result.ratio_low)}, "
-                                  f"{_format(result.ratio_high)}], wins {result.win_rate:.0%}")  # fmt: skip
-        lines.append(f"| {label} | " + " | ".join(cells_text) + " |")
-    return lines + [""]
+    header = [("controller",)] + [(s, t) for s, t, _ in columns]
+    rows = [(Cell(label), *(_ratio_cell(cells, label, column) for column in columns)) for label in cells.labels
+            if label != base]  # fmt: skip
+    return [Table("comparison", f"Against `{base}`, paired on the same seeds",
+                  "Geometric mean over the seeds of the law's value / the baseline's, with its 95 % interval when "
+                  "there are several seeds, and the win rate (seeds on which the law is better); below 1: better.",
+                  tuple(header), tuple(rows))]  # fmt: skip
 
 
-def robot_tables(rows: list[dict[str, str]], robot: str, suite: Suite) -> list[str]:
-    """Returns the markdown tables of one robot."""
+def robot_tables(rows: list[dict[str, str]], robot: str, suite: Suite) -> list[Table]:
+    """Returns the tables of one robot: tracking, prismatic joints, set points, paired comparison (those that apply)."""
     robot_rows = [row for row in rows if row["robot"] == robot]
     if not robot_rows:
         return []
@@ -164,32 +151,44 @@ def robot_tables(rows: list[dict[str, str]], robot: str, suite: Suite) -> list[s
     tasks = list(dict.fromkeys(task for _, task in cells.columns))
     tracking = [(s, t, headline_metric(t)) for s, t in cells.columns if t in _tracking_tasks(tasks)]
     units = next((row.get("joint_units", "") for row in robot_rows if row.get("joint_units")), "").split()
-    lines = [f"### {robot}", ""]
-    lines += _table(cells, tracking, "Tracking", "RMS joint error of the revolute joints (rad) on joint-space "
-                    "tasks, the tool's RMS position error (mm) on task-space paths. Mean ± half the 95 % interval "
-                    "over the seeds; ¹ a deterministic cell (one run); **bold** the lowest mean; D diverged.")
+    tables = _table(cells, tracking, "tracking", "Tracking", "RMS joint error of the revolute joints (rad) on "
+                    "joint-space tasks, the tool's RMS position error (mm) on task-space paths. Mean ± half the 95 % "
+                    "interval over the seeds; ¹ a deterministic cell (one run); **bold** the lowest mean; D diverged.")
     if "m" in units:
         prismatic = [(s, t, "rms_error_m") for s, t in cells.columns if t in _tracking_tasks(tasks)]
-        lines += _table(cells, prismatic, "Prismatic joints", "RMS error of the prismatic joints (the rail), m.")
+        tables += _table(cells, prismatic, "prismatic", "Prismatic joints",
+                         "RMS error of the prismatic joints (the rail), m.")  # fmt: skip
     set_points = [(s, t, key) for s, t in cells.columns if t in _set_point_tasks(tasks) for key, _ in
                   SET_POINT_METRICS]  # fmt: skip
-    lines += _table(cells, set_points, "Set points", "Worst joint's overshoot (% of its step), settling time "
-                    "into 2 % of the step (s; – if a joint never settles) and steady-state error (rad).")
-    lines += _comparison_table(cells, tracking)
-    return lines
+    tables += _table(cells, set_points, "set-points", "Set points", "Worst joint's overshoot (% of its step), settling "
+                     "time into 2 % of the step (s; – if a joint never settles) and steady-state error (rad).")
+    return tables + _comparison_table(cells, tracking)
+
+
+def preamble(rows: list[dict[str, str]], suite: Suite) -> list[str]:
+    """Returns the report's opening paragraphs: the suite's description, the versions, the episodes and seeds."""
+    versions = sorted({(row.get("armbench_version"), row.get("mujoco_version"), row.get("code_hash")) for row in rows})
+    random_cells = [row for row in rows if int(row.get("seed") or 0) > 0]
+    return [suite.description] + [f"Results of armbench {a}, MuJoCo {m}, code {c}." for a, m, c in versions] + [
+        f"{len(rows)} episodes; cells with randomness ran seeds {list(suite.seeds)}"
+        + ("" if random_cells else " (none in this suite)") + ", deterministic cells the first only."]  # fmt: skip
+
+
+def robots(rows: list[dict[str, str]]) -> list[str]:
+    """Returns the robots of the rows, in order of appearance."""
+    return list(dict.fromkeys(row["robot"] for row in rows))
 
 
 def write_markdown(rows: list[dict[str, str]], suite: Suite, path: Path) -> Path:
     """Writes the suite's markdown report to path and returns path."""
-    versions = sorted({(row.get("armbench_version"), row.get("mujoco_version"), row.get("code_hash")) for row in rows})
-    lines = [f"# armbench suite `{suite.name}`", "", suite.description, ""]
-    lines += [f"Results of armbench {a}, MuJoCo {m}, code {c}." for a, m, c in versions] + [""]
-    random_cells = [row for row in rows if int(row.get("seed") or 0) > 0]
-    lines += [f"{len(rows)} episodes; cells with randomness ran seeds {list(suite.seeds)}"
-              + ("" if random_cells else " (none in this suite)") + ", deterministic cells the first only.", ""]
-    for robot in dict.fromkeys(row["robot"] for row in rows):
-        lines += robot_tables(rows, robot, suite)
-    lines += _episode_table(rows)
+    lines = [f"# armbench suite `{suite.name}`", ""]
+    for paragraph in preamble(rows, suite):
+        lines += [paragraph, ""]
+    for robot in robots(rows):
+        lines += [f"### {robot}", ""]
+        for table in robot_tables(rows, robot, suite):
+            lines += markdown_table(table)
+    lines += markdown_table(episode_table(rows), level=2)
     Path(path).write_text("\n".join(lines) + "\n")
     return Path(path)
 
@@ -200,31 +199,45 @@ _EPISODE_COLUMNS = [("rms_error_rad", "RMS err rad", 1.0), ("rms_error_m", "RMS 
                     ("act_time_mean", "act µs", 1e6)]  # fmt: skip
 
 
-def _episode_table(rows: list[dict[str, str]]) -> list[str]:
-    """Returns the table of every episode."""
+def _number_cell(text: str | None, scale: float) -> Cell:
+    """Returns a cell of a CSV number times scale (empty when absent), sorted by its value."""
+    if text in ("", None):
+        return Cell("", float("nan"))
+    value = float(text) * scale
+    return Cell(_format(value), value)
+
+
+def episode_table(rows: list[dict[str, str]]) -> Table:
+    """Returns the table of every episode, with the result key of each row's log."""
     header = ["robot", "scenario", "task", "controller", "seed"] + [title for _, title, _ in _EPISODE_COLUMNS]
-    lines = ["## Every episode", "", "| " + " | ".join(header + ["diverged"]) + " |", "|" + "---|" * (len(header) + 1)]
     key = lambda row: (row["robot"], row["scenario"], row["task"], row["label"], int(row["seed"] or 0))  # noqa: E731
-    for row in sorted(rows, key=key):
-        cells = [row["robot"], row["scenario"], row["task"], row["label"], row["seed"]]
-        cells += [_format(float(row[k]) * scale) if row.get(k) not in ("", None) else "" for k, _, scale in
-                  _EPISODE_COLUMNS]  # fmt: skip
+    table_rows = []
+    ordered = sorted(rows, key=key)
+    for row in ordered:
+        cells = [Cell(row[name]) for name in ("robot", "scenario", "task", "label")]
+        cells += [Cell(row["seed"], float(row["seed"] or 0))]
+        cells += [_number_cell(row.get(name), scale) for name, _, scale in _EPISODE_COLUMNS]
         status = ("error: " + row["error"]) if row.get("error") else ("yes: " + row["reason"]
                                                                         if row.get("diverged") == "True" else "")
-        lines.append("| " + " | ".join(cells + [status]) + " |")
-    return lines + [""]
+        table_rows.append((*cells, Cell(status)))
+    return Table("episodes", "Every episode", "", tuple((title,) for title in header + ["diverged"]),
+                 tuple(table_rows), tuple(row.get("result_key") or None for row in ordered))  # fmt: skip
 
 
-def write_plots(rows: list[dict[str, str]], suite: Suite, output_dir: Path) -> list[Path]:
-    """Writes one heat map per robot of the tracking table: log10 of each law's mean over the column's best."""
-    paths = []
+def write_plots(rows: list[dict[str, str]], suite: Suite, output_dir: Path) -> dict[str, Path]:
+    """Writes one heat map per robot of the tracking table (log10 of each law's mean over the column's best).
+
+    Returns:
+        the path of each robot's heat map, ``<output_dir>/<suite>_<robot>.png``, by robot.
+    """
+    paths = {}
     for robot in dict.fromkeys(row["robot"] for row in rows if not row.get("error")):
         cells = _Cells([row for row in rows if row["robot"] == robot], suite)
         tasks = list(dict.fromkeys(task for _, task in cells.columns))
         columns = [(s, t, headline_metric(t)) for s, t in cells.columns if t in _tracking_tasks(tasks)]
         if not cells.labels or not columns:
             continue
-        means = np.array([[_cell(cells.values(label, (s, t), key)[0])[1] for s, t, key in columns]
+        means = np.array([[_cell(cells.values(label, (s, t), key)[0]).sort for s, t, key in columns]
                           for label in cells.labels])  # fmt: skip
         with warnings.catch_warnings():  # an all-diverged column has no best: it stays NaN
             warnings.simplefilter("ignore", RuntimeWarning)
@@ -240,7 +253,7 @@ def write_plots(rows: list[dict[str, str]], suite: Suite, output_dir: Path) -> l
         axes.set_title(f"{robot}: suite {suite.name} (D: diverged)", fontsize=10)
         figure.tight_layout()
         path = Path(output_dir) / f"{suite.name}_{robot}.png"
-        figure.savefig(path, dpi=120)
+        figure.savefig(path, dpi=120, bbox_inches="tight")  # a narrow table's colour bar label would be cut
         plt.close(figure)
-        paths.append(path)
+        paths[robot] = path
     return paths

@@ -44,6 +44,7 @@ from armbench.benchmarks.metrics import METRICS  # noqa: E402
 from armbench.benchmarks.report import headline_metric  # noqa: E402
 from armbench.benchmarks.results import check_name  # noqa: E402
 from armbench.benchmarks.suite import SUITES_DIR, Episode, cell_is_random  # noqa: E402
+from armbench.benchmarks.table import Cell, Table, mark_best, transpose  # noqa: E402
 from armbench.controllers import get_controller_class  # noqa: E402
 from armbench.envs.robots import get_robot  # noqa: E402
 from armbench.envs.scenarios import get_scenario, scenario_parameters, with_level  # noqa: E402
@@ -201,19 +202,39 @@ def _metric(row: Mapping[str, str], metric: str) -> float:
     return float(row[metric])
 
 
-def format_summary(summary: SweepSummary) -> str:
-    """Returns a text table: per law the metric at each level (mean ± half width) and the success fraction."""
+def describe(summary: SweepSummary) -> list[str]:
+    """Returns what a sweep ran and what success means, one line each."""
     sweep = summary.sweep
-    unit = METRICS[sweep.metric].unit
-    lines = [f"sweep {sweep.robot} / {sweep.task}: {sweep.vary} over {list(sweep.levels)}, {len(sweep.seeds)} seeds",
-             f"success: not diverged and {sweep.metric} <= {sweep.threshold:g} {unit}"]  # fmt: skip
-    for i, law in enumerate(sweep.controllers):
-        cells = []
-        for j, level in enumerate(sweep.levels):
+    return [f"sweep {sweep.robot} / {sweep.task}: {sweep.vary} over {list(sweep.levels)}, {len(sweep.seeds)} seeds",
+            f"success: not diverged and {sweep.metric} <= {sweep.threshold:g} {METRICS[sweep.metric].unit}"]
+
+
+def sweep_table(summary: SweepSummary) -> Table:
+    """Returns the per-law table: the score, then per level the metric (mean ± half width) and the success."""
+    sweep = summary.sweep
+    columns = [[Cell(law) for law in sweep.controllers], [Cell(f"{score:.2f}", score) for score in summary.score]]
+    for j in range(len(sweep.levels)):
+        column = []
+        for i in range(len(sweep.controllers)):
             mean, half = summary.means[i, j], summary.half_widths[i, j]
             text = "diverged" if np.isnan(mean) else f"{mean:.3g}" + ("" if np.isnan(half) else f"±{half:.2g}")
-            cells.append(f"{level:g}: {text} ({summary.success[i, j]:.0%})")
-        lines.append(f"  {law:<22} score {summary.score[i]:.2f} | " + " | ".join(cells))
+            column.append(Cell(f"{text} ({summary.success[i, j]:.0%})", mean))
+        columns.append(column)
+    columns = columns[:1] + mark_best(columns[1:2], highest=True) + mark_best(columns[2:])
+    header = [("controller",), ("score",)] + [(sweep.vary, f"{level:g}") for level in sweep.levels]
+    return Table(f"sweep-{sweep.vary}", f"{sweep.vary}: {sweep.metric} [{METRICS[sweep.metric].unit}] per level",
+                 "Per level the mean ± half the 95 % interval over the seeds and, in brackets, the fraction of "
+                 "successful episodes; the score is the success fraction over all levels and seeds.",
+                 tuple(header), transpose(columns))  # fmt: skip
+
+
+def format_summary(summary: SweepSummary) -> str:
+    """Returns a text table: per law the metric at each level (mean ± half width) and the success fraction."""
+    table = sweep_table(summary)
+    lines = describe(summary)
+    for row in table.rows:
+        cells = [f"{header[-1]}: {cell.text}" for header, cell in zip(table.header[2:], row[2:], strict=True)]
+        lines.append(f"  {row[0].text:<22} score {row[1].text} | " + " | ".join(cells))
     return "\n".join(lines)
 
 
@@ -303,3 +324,16 @@ def robustness_scores(summaries: Sequence[SweepSummary]) -> dict[str, float]:
     """Returns each law's robustness score: the mean of its success fractions over the sweeps."""
     laws = summaries[0].sweep.controllers
     return {law: float(np.mean([summary.score[i] for summary in summaries])) for i, law in enumerate(laws)}
+
+
+def robustness_table(name: str, summaries: Sequence[SweepSummary]) -> Table:
+    """Returns each law's robustness score over the sweeps and its score in each sweep (best: the highest)."""
+    scores = robustness_scores(summaries)
+    laws = list(summaries[0].sweep.controllers)
+    columns = [[Cell(f"{scores[law]:.2f}", scores[law]) for law in laws]]
+    columns += [[Cell(f"{summary.score[i]:.2f}", summary.score[i]) for i in range(len(laws))] for summary in summaries]
+    header = [("controller",), ("robustness score",)] + [("score", summary.sweep.vary) for summary in summaries]
+    return Table("robustness", f"Robustness scores of {name}",
+                 f"A law's score in a sweep is its success fraction over the levels and seeds; its robustness score "
+                 f"is the mean over the {len(summaries)} sweeps. **Bold**: the highest.",
+                 tuple(header), transpose([[Cell(law) for law in laws], *mark_best(columns, highest=True)]))
