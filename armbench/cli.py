@@ -171,7 +171,8 @@ def _command_view(args: argparse.Namespace) -> int:
 
 
 def _command_bench(args: argparse.Namespace) -> int:
-    """Runs a suite, then writes its markdown report and plots."""
+    """Runs a suite, then writes its markdown and HTML reports and plots."""
+    from armbench.benchmarks.html_report import write_html
     from armbench.benchmarks.report import write_markdown, write_plots
     from armbench.benchmarks.runner import results_path, run_episodes
     from armbench.benchmarks.suite import load_suite
@@ -179,13 +180,15 @@ def _command_bench(args: argparse.Namespace) -> int:
     suite = load_suite(args.suite)
     output = Path(args.output)
     csv_path = results_path(output, suite.name)
-    rows = run_episodes(suite.episodes(), csv_path, jobs=args.jobs, log_dir=Path(args.logs) if args.logs else None,
-                        progress=not args.no_progress, description=f"suite {suite.name}")  # fmt: skip
+    log_dir = Path(args.logs) if args.logs else None
+    rows = run_episodes(suite.episodes(), csv_path, jobs=args.jobs, log_dir=log_dir, progress=not args.no_progress,
+                        description=f"suite {suite.name}")  # fmt: skip
     report = write_markdown(rows, suite, output / f"{suite.name}.md")
     plots = write_plots(rows, suite, output)
+    page = write_html(rows, suite, output / f"{suite.name}.html", plots, log_dir)
     failed = [row for row in rows if row.get("error")]
     diverged = [row for row in rows if row.get("diverged") == "True"]
-    print(f"{len(rows)} episodes ({len(diverged)} diverged, {len(failed)} failed): {csv_path}, {report}")
+    print(f"{len(rows)} episodes ({len(diverged)} diverged, {len(failed)} failed): {csv_path}, {report}, {page}")
     for path in plots.values():
         print(f"plot: {path}")
     for row in failed:
@@ -195,7 +198,8 @@ def _command_bench(args: argparse.Namespace) -> int:
 
 
 def _command_sweep(args: argparse.Namespace) -> int:
-    """Runs a graded sweep (or a sweep set), writes its CSV and plot, and prints the success fractions."""
+    """Runs a graded sweep (or a sweep set), writes its CSV, plot and page, and prints the success fractions."""
+    from armbench.benchmarks.html_report import write_sweep_html, write_sweep_set_html
     from armbench.benchmarks.runner import results_path, run_episodes
     from armbench.benchmarks.sweep import (
         Sweep,
@@ -221,19 +225,21 @@ def _command_sweep(args: argparse.Namespace) -> int:
                       tuple(range(args.seeds)), args.scenario, args.metric, args.threshold, args.duration)  # fmt: skip
         sweep_set = SweepSet(sweep.name, (sweep,))
     output = Path(args.output)
-    summaries = []
+    summaries, plots = [], []
     for sweep in sweep_set.sweeps:
         rows = run_episodes(sweep.episodes(), results_path(output, sweep.name), jobs=args.jobs,
                             progress=not args.no_progress, description=sweep.name)  # fmt: skip
         summary = summarize(sweep, rows)
         summaries.append(summary)
         print(format_summary(summary))
-        plot = plot_summary(summary, output / f"{sweep.name}.png")
-        print(f"results: {results_path(output, sweep.name)}, plot: {plot}")
+        plots.append(plot_summary(summary, output / f"{sweep.name}.png"))
+        page = write_sweep_html(summary, plots[-1], output / f"{sweep.name}.html")
+        print(f"results: {results_path(output, sweep.name)}, plot: {plots[-1]}, page: {page}")
     if len(summaries) > 1:
         print(f"robustness scores ({sweep_set.name}: mean success over {len(summaries)} sweeps):")
         for law, score in sorted(robustness_scores(summaries).items(), key=lambda item: -item[1]):
             print(f"  {law:<22} {score:.2f}")
+        print(f"page: {write_sweep_set_html(sweep_set.name, summaries, plots, output / f'{sweep_set.name}.html')}")
     return 0
 
 
