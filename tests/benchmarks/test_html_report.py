@@ -112,6 +112,7 @@ class Tables(HTMLParser):
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     """Runs the tiny suite with its logs kept; returns the results folder and the CSV rows."""
+    chromium()  # skip before running the suite that only the browser tests read
     folder = tmp_path_factory.mktemp("html")
     (folder / "tiny.toml").write_text(SUITE)
     code = main(["bench", "--suite", str(folder / "tiny.toml"), "--output", str(folder / "results"), "--jobs", "2",
