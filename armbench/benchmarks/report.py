@@ -53,10 +53,14 @@ def _set_point_tasks(tasks: list[str]) -> list[str]:
 
 
 def _value(row: dict[str, str], key: str) -> float:
-    """Returns a row's metric as a float, NaN when absent, diverged or failed."""
+    """Returns a row's metric as a float: NaN when diverged, failed or absent; inf when it was never reached.
+
+    A metric stored as NaN (a settling time when a joint never settled) ranks below every value reached.
+    """
     if row.get("error") or row.get("diverged") == "True" or row.get(key, "") in ("", None):
         return float("nan")
-    return float(row[key])
+    value = float(row[key])
+    return float("inf") if math.isnan(value) else value
 
 
 class _Cells:
@@ -92,6 +96,9 @@ def _cell(values: np.ndarray) -> Cell:
         return Cell("", float("nan"))
     if np.isnan(values).any():
         return Cell(f"D ({int(np.isnan(values).sum())}/{len(values)})", float("nan"))
+    if np.isinf(values).any():  # never reached (a joint that never settled)
+        unreached = int(np.isinf(values).sum())
+        return Cell("–" if unreached == len(values) else f"– ({unreached}/{len(values)})", float("inf"))
     interval = mean_interval(values)
     if interval.count == 1:
         return Cell(f"{_format(interval.mean)}¹", interval.mean)

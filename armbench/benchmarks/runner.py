@@ -95,10 +95,12 @@ def _results(todo: list[tuple[str, Episode]], jobs: int, log_dir: Path | None) -
     pool = multiprocessing.Pool(jobs, initializer=_watch_parent, initargs=(os.getpid(),))
     try:
         yield from pool.imap_unordered(_run_task, tasks)
-        pool.close()
-    finally:  # after an error or Ctrl-C the episodes in flight are dropped: their rows would be incomplete
+    except BaseException:  # an error, Ctrl-C, or the consumer stopped: the episodes in flight are dropped
         pool.terminate()
         pool.join()
+        raise
+    pool.close()
+    pool.join()
 
 
 def _run_task(task: tuple[dict[str, Any], str, str | None]) -> dict[str, Any]:
@@ -107,8 +109,13 @@ def _run_task(task: tuple[dict[str, Any], str, str | None]) -> dict[str, Any]:
 
 
 def _watch_parent(parent: int) -> None:
-    """Makes a worker exit when its parent process is gone (polled once a second)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    """Makes a worker exit when its parent process is gone (polled once a second).
+
+    A forked worker inherits the command line's signal handlers: SIGTERM (how ``Pool.terminate`` stops it) must
+    end it at once, not raise SystemExit inside the pool's machinery, and Ctrl-C is the parent's to handle.
+    """
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     def watch() -> None:
         while True:
