@@ -1,4 +1,4 @@
-"""The ``armbench`` command: list | gains | run | bench | replay | overhead | statistics."""
+"""The ``armbench`` command: list | gains | run | bench | sweep | replay | perf | capability | statistics."""
 
 from __future__ import annotations
 
@@ -232,11 +232,12 @@ def _command_replay(args: argparse.Namespace) -> int:
     return 0
 
 
-def _command_overhead(args: argparse.Namespace) -> int:
-    """Measures the cost of a control step against a bare mj_step loop on the same model."""
-    from armbench.benchmarks.overhead import format_overhead, measure_overhead
+def _command_perf(args: argparse.Namespace) -> int:
+    """Measures the cost of a control step against a bare mj_step loop on the same model, and suite throughput."""
+    from armbench.benchmarks.perf import as_report, format_report, measure
 
-    print(format_overhead(measure_overhead(args.robots or None, steps=args.steps)))
+    results = measure(args.robots or None, steps=args.steps, repeats=args.repeats)
+    print(strict_json(as_report(results)) if args.json else format_report(results))
     return 0
 
 
@@ -373,10 +374,14 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--verify", action="store_true", help="re-simulate and compare with the log")
     replay.set_defaults(handler=_command_replay)
 
-    overhead = commands.add_parser("overhead", help="cost of env.step + controller.act vs bare mj_step")
-    overhead.add_argument("robots", nargs="*", help="robots to measure (default: all)")
-    overhead.add_argument("--steps", type=int, default=5000, help="control steps per measurement")
-    overhead.set_defaults(handler=_command_overhead)
+    # `overhead` was this command's name before it measured every law, the references and the suite throughput.
+    perf = commands.add_parser("perf", aliases=["overhead"],
+                               help="µs per control step vs bare mj_step (env, every law, episode, log), throughput")
+    perf.add_argument("robots", nargs="*", help="robots to measure (default: all)")
+    perf.add_argument("--steps", type=int, default=5000, help="control steps per run (default: 5000)")
+    perf.add_argument("--repeats", type=int, default=3, help="runs per figure, the fastest counts (default: 3)")
+    perf.add_argument("--json", action="store_true", help="print the figures as one JSON object")
+    perf.set_defaults(handler=_command_perf)
 
     capability = commands.add_parser(
         "capability", help="largest force along a direction (Weihmann 2011), checked in MuJoCo"

@@ -11,6 +11,7 @@ t_k and the wall time of that call.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
@@ -99,6 +100,7 @@ class ClosedLoop:
         self.recorder = recorder
         # The controller saw noisy or quantised readings: then the log keeps them next to the true state.
         self._log_measured = env.scenario.changes_measurement
+        self._action_shape = (env.n_joints,)
 
     def reset(self, seed: int | None = None) -> None:
         """Resets the env (seeded) and empties the history."""
@@ -116,10 +118,10 @@ class ClosedLoop:
         start = time.perf_counter()
         tau = np.asarray(self.controller.act(obs), dtype=float)
         act_time = time.perf_counter() - start
-        if tau.shape != (env.n_joints,) or not np.isfinite(tau).all():
+        if tau.shape != self._action_shape or not _finite(tau):
             return self._end(f"controller returned {tau.tolist()} at t = {data.time:.6g} s")
         history.t[k] = data.time
-        history.q[k], history.qd[k] = env.true_state()
+        history.q[k], history.qd[k] = data.qpos[env.qpos_index], data.qvel[env.dof_index]  # the true state
         history.q_ref[k], history.qd_ref[k], history.qdd_ref[k] = obs["q_ref"], obs["qd_ref"], obs["qdd_ref"]
         history.qpos[k], history.qvel[k] = data.qpos, data.qvel
         history.act_time[k] = act_time
@@ -164,6 +166,11 @@ class ClosedLoop:
             q_ref=history.q_ref[k], qd_ref=history.qd_ref[k], qdd_ref=history.qdd_ref[k], signals=signals,
             plant=plant,
         )  # fmt: skip
+
+
+def _finite(tau: np.ndarray) -> bool:
+    """Returns True when every entry of a torque is finite (a sum first: cheaper, and decisive unless huge)."""
+    return math.isfinite(sum(tau.tolist())) or bool(np.isfinite(tau).all())
 
 
 # Robot- and scenario-specific info entries worth logging when present (joint speed limits, closed chains, the

@@ -22,7 +22,8 @@ class RobotModel:
 
     f is the joint friction of the model's MJCF (viscous ``damping``, Coulomb ``frictionloss`` with a
     smooth sign, see ``armbench.dynamics.friction``). Position-dependent quantities are cached for the
-    last q, so a control law that asks for M, g and C·v at the same configuration runs the kinematics once.
+    last q, so a control law that asks for M, g and C·v at the same configuration runs the kinematics once;
+    each is computed when first asked for at that q (a law that needs g alone never builds M).
 
     Args:
         model: the compiled model this belief is built from; it is copied, so later edits of the
@@ -48,14 +49,18 @@ class RobotModel:
             )
         self.n = len(ids)
         self.data = mujoco.MjData(self.model)
-        self._qpos_index = self.model.jnt_qposadr[ids].copy()
-        self._dof_index = self.model.jnt_dofadr[ids].copy()
+        # Platform integers: numpy's fancy indexing with MuJoCo's int32 addresses costs 8 times more.
+        self._qpos_index = self.model.jnt_qposadr[ids].astype(np.intp)
+        self._dof_index = self.model.jnt_dofadr[ids].astype(np.intp)
+        self._joint_block = np.ix_(self._dof_index, self._dof_index)
         self.joint_friction_model = JointFriction(
             self.model.dof_damping[self._dof_index], self.model.dof_frictionloss[self._dof_index], friction_sign_width
         )
-        self._cached_q: np.ndarray | None = None
+        self._cached_q: list[float] | None = None  # a list: comparing lists costs less than np.array_equal
         self._mass_matrix = np.zeros((self.model.nv, self.model.nv))
+        self._mass_valid = self._gravity_valid = self._jacobians_valid = False
         self._gravity = np.zeros(self.model.nv)
+        self._zero_velocity = np.zeros(self.model.nv)
         self._rne_result = np.zeros(self.model.nv)
         # Bodies that move with the joints (weldid 0 = rigidly attached to the world).
         self._bodies = np.flatnonzero(self.model.body_weldid != 0)
@@ -98,18 +103,46 @@ class RobotModel:
     # -- configuration-dependent terms -----------------------------------------------------------
 
     def _at(self, q: np.ndarray) -> None:
-        """Runs the position stage (kinematics, com positions, composite inertia, gravity) at q once."""
-        if self._cached_q is not None and np.array_equal(q, self._cached_q):
+        """Runs the position stage (kinematics, com positions) at q, unless it is the cached q.
+
+        The same test as np.array_equal (element-wise ==), on lists: -0.0 equals 0.0, NaN never matches.
+        """
+        key = q.tolist() if isinstance(q, np.ndarray) else np.asarray(q, dtype=float).tolist()
+        if key == self._cached_q:
             return
         data = self.data
         data.qpos[self._qpos_index] = q
         mujoco.mj_kinematics(self.model, data)
         mujoco.mj_comPos(self.model, data)
-        mujoco.mj_crb(self.model, data)
-        mujoco.mj_fullM(self.model, data, self._mass_matrix)
-        self._gravity[:] = self._velocity_product(np.zeros(self.model.nv))
-        self._cached_q = np.array(q, dtype=float)
-        self._jacobians_valid = False
+        self._cached_q = key
+        self._mass_valid = self._gravity_valid = self._jacobians_valid = False
+
+    def assume_position_stage(self, qpos: np.ndarray) -> None:
+        """Takes ``self.data`` as holding the position stage at qpos already (kinematics, com positions).
+
+        For a caller that shares this model's MjData and has just run those stages at exactly qpos (the
+        closure solver of ``ClosedChainRobotModel``), so they are not run twice.
+
+        Args:
+            qpos: the configuration ``self.data.qpos`` holds, shape (nq,).
+        """
+        self._cached_q = qpos[self._qpos_index].tolist()
+        self._mass_valid = self._gravity_valid = self._jacobians_valid = False
+
+    def _mass(self) -> np.ndarray:
+        """Returns the full M at the cached q (composite rigid bodies once per q), shape (nv, nv)."""
+        if not self._mass_valid:
+            mujoco.mj_crb(self.model, self.data)
+            mujoco.mj_fullM(self.model, self.data, self._mass_matrix)
+            self._mass_valid = True
+        return self._mass_matrix
+
+    def _gravity_torque(self) -> np.ndarray:
+        """Returns the gravity torque of the controlled joints at the cached q (once per q), shape (n,)."""
+        if not self._gravity_valid:
+            self._gravity = self._velocity_product(self._zero_velocity)
+            self._gravity_valid = True
+        return self._gravity
 
     def _velocity_product(self, qvel: np.ndarray) -> np.ndarray:
         """Returns MuJoCo's bias c(q, qvel) + g(q) (RNE with zero acceleration) at the cached q."""
@@ -117,7 +150,7 @@ class RobotModel:
         data.qvel[self._dof_index] = qvel
         mujoco.mj_comVel(self.model, data)
         mujoco.mj_rne(self.model, data, 0, self._rne_result)
-        return self._rne_result[self._dof_index].copy()
+        return self._rne_result[self._dof_index]  # fancy indexing copies
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Returns the joint-space inertia matrix M(q) (rotor armature included), shape (n, n).
@@ -126,12 +159,12 @@ class RobotModel:
             q: joint positions, shape (n,), rad (m for prismatic joints).
         """
         self._at(q)
-        return self._mass_matrix[np.ix_(self._dof_index, self._dof_index)]
+        return self._mass()[self._joint_block]
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """Returns the gravity torque g(q), shape (n,): the torque that holds the robot still at q."""
         self._at(q)
-        return self._gravity.copy()
+        return self._gravity_torque().copy()
 
     def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """Returns C(q, qd) qd + g(q), shape (n,): the torque for zero acceleration at (q, qd)."""
@@ -161,8 +194,7 @@ class RobotModel:
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """Returns M(q) qdd + C(q, qd) qd + g(q) + f(qd), shape (n,): the torque for acceleration qdd at (q, qd)."""
         self._at(q)
-        mass = self._mass_matrix[np.ix_(self._dof_index, self._dof_index)]
-        return mass @ qdd + self._velocity_product(qd) + self.friction(q, qd)
+        return self._mass()[self._joint_block] @ qdd + self._velocity_product(qd) + self.friction(q, qd)
 
     # -- linear parameterization (Slotine-Li) ---------------------------------------------------
 

@@ -20,14 +20,13 @@ from armbench.envs.robots import get_robot
 from armbench.envs.scenarios import PRISMATIC_NOISE_RATIO, STANDARD_GRAVITY, Scenario, get_scenario
 from armbench.envs.tasks import Reference, Task, make_task
 
-# MuJoCo's own divergence checks (|value| > 1e10 or NaN). Automatic reset is disabled in the plant
-# (armbench.envs.plant), so a diverged state also stays visible as non-finite numbers.
-_DIVERGENCE_WARNINGS = np.array(
-    [
-        int(w)
-        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
-    ]
-)
+# MuJoCo's own divergence checks (|value| > 1e10 or NaN). They are consecutive codes of mjtWarning, so a slice
+# of data.warning.number is a view of them. Automatic reset is disabled in the plant (armbench.envs.plant), so a
+# diverged state also stays visible as non-finite numbers.
+_DIVERGENCE_CODES = [
+    int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
+]
+_DIVERGENCE_WARNINGS = slice(min(_DIVERGENCE_CODES), max(_DIVERGENCE_CODES) + 1)
 
 
 def frame_skip_for(control_period: float, timestep: float) -> int:
@@ -194,6 +193,8 @@ class ArmEnv(MujocoEnv):
             raise ValueError(f"duration ({self.duration} s) is shorter than one control period")
         self.times = self.control_period * np.arange(self.n_steps + 1)
         self.reference: Reference = self.task.reference(self.times)
+        # (q_ref, qd_ref, qdd_ref) of each instant side by side, shape (N + 1, 3, n): one copy per observation.
+        self._reference_rows = np.stack(self.reference, axis=1)
         box = spaces.Box(-np.inf, np.inf, shape=(self.n_joints,), dtype=np.float64)
         self.observation_space = spaces.Dict({key: box for key in ("q", "qd", "q_ref", "qd_ref", "qdd_ref")})
         self._step_index = 0
@@ -213,6 +214,7 @@ class ArmEnv(MujocoEnv):
         low, high = self.model.actuator_ctrlrange.copy().T
         self.action_space = spaces.Box(low=low, high=high, dtype=np.float64)
         self._action_low, self._action_high = low, high
+        self._action_shape = low.shape
         return self.action_space
 
     def _bind_joints(self) -> None:
@@ -231,16 +233,26 @@ class ArmEnv(MujocoEnv):
                 raise ValueError(f"{self.robot.name}: actuator {i} does not drive joint {name!r}")
             joint_ids.append(joint_id)
         joint_ids = np.array(joint_ids)
-        self.qpos_index = model.jnt_qposadr[joint_ids].copy()
-        self.dof_index = model.jnt_dofadr[joint_ids].copy()
+        # Platform integers: numpy's fancy indexing with MuJoCo's int32 addresses costs 8 times more.
+        self.qpos_index = model.jnt_qposadr[joint_ids].astype(np.intp)
+        self.dof_index = model.jnt_dofadr[joint_ids].astype(np.intp)
         is_slide = model.jnt_type[joint_ids] == mujoco.mjtJoint.mjJNT_SLIDE
         self.joint_units = tuple("m" if slide else "rad" for slide in is_slide)
         self._noise_scale = np.where(is_slide, PRISMATIC_NOISE_RATIO, 1.0)
+        self._measures = self.scenario.changes_measurement
         self._torque_limit = np.abs(model.actuator_ctrlrange).max(axis=1)
         limits = self.robot.joint_speed_limits
         self.joint_speed_limit = None if limits is None else np.asarray(limits, dtype=float)
         self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
         self._closures = LoopClosures(model) if model.neq else None
+        self._bind_data()
+
+    def _bind_data(self) -> None:
+        """Keeps views of the MjData arrays read or written at every step (MujocoEnv resets them in place)."""
+        data = self.data
+        self._qpos, self._qvel, self._ctrl = data.qpos, data.qvel, data.ctrl
+        self._end_effector = data.site_xpos[self._site_id]
+        self._divergence_warnings = data.warning.number[_DIVERGENCE_WARNINGS]
 
     def _bind_scenario(self) -> None:
         """Prepares the scenario's actuator-side effects; each is None (nothing to do per step) when off."""
@@ -297,21 +309,22 @@ class ArmEnv(MujocoEnv):
             ValueError: when the action has the wrong shape or a non-finite entry.
         """
         tau = np.asarray(action, dtype=np.float64)
-        if tau.shape != (self.n_joints,):
+        if tau.shape != self._action_shape:
             raise ValueError(f"action must have shape ({self.n_joints},), got {tau.shape}")
-        if not np.isfinite(tau).all():
+        # A sum is non-finite when an entry is (or when the entries are huge: then the elementwise test decides).
+        if not math.isfinite(sum(tau.tolist())) and not np.isfinite(tau).all():
             raise ValueError(f"action must be finite, got {tau.tolist()} (joints {list(self.robot.joints)})")
         command = tau if self._delay_line is None else self._delayed(tau)
         if self._torque_noise_std is not None:
             command = command + self._torque_noise_std * self.np_random.standard_normal(self.n_joints)
-        applied = self.clip_action(command)
-        clipped = int(np.count_nonzero(applied != command))
+        applied = self._ctrl  # clipped in place: data.ctrl holds what the actuators apply
+        self._clip_into(command, applied)
+        clipped = 0 if applied.tolist() == command.tolist() else int(np.count_nonzero(applied != command))
         self._clipped_total += clipped
-        self.data.ctrl[:] = applied
         if self._actuator_gain is not None and self._step_index == 0:
             self.data.act[:] = applied  # the drive was holding the first command before t = 0 (see the manual)
         if self._disturbance_window is None:
-            mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+            mujoco.mj_step(self.model, self.data, self.frame_skip)
         else:
             self._simulate_disturbed()
         # mj_step leaves the poses (site_xpos, ...) at the state before its last integration; refresh them
@@ -319,20 +332,21 @@ class ArmEnv(MujocoEnv):
         mujoco.mj_kinematics(self.model, self.data)
         self._step_index += 1
         diverged = self._diverged()
-        k = min(self._step_index, self.n_steps)
-        error = self.reference.q[k] - self.data.qpos[self.qpos_index]
-        tracking = float(error @ error)
+        obs = self._get_obs()
+        # The reward takes the true q: without sensor noise it is the observed one (no second gather).
+        error = obs["q_ref"] - (self._qpos[self.qpos_index] if self._measures else obs["q"])
+        tracking = float(error.dot(error))  # the method: the same BLAS product as @ with half the overhead
         normalized = applied / self._torque_limit
-        effort = float(normalized @ normalized)
+        effort = float(normalized.dot(normalized))
         w_tracking, w_effort = self._reward_weights
         reward = -(w_tracking * tracking + w_effort * effort)
-        info = self._info(clipped=clipped, diverged=diverged)
+        info = self._info(clipped, diverged)
         info["reward_tracking"] = -w_tracking * tracking
         info["reward_effort"] = -w_effort * effort
         truncated = self._step_index >= self.n_steps
         if self.render_mode == "human":
             self.render()
-        return self._get_obs(), reward, diverged, truncated, info
+        return obs, reward, diverged, truncated, info
 
     def _delayed(self, tau: np.ndarray) -> np.ndarray:
         """Returns the command of ``delay_periods`` steps ago (the first command during the first periods)."""
@@ -387,44 +401,43 @@ class ArmEnv(MujocoEnv):
 
     def _diverged(self) -> bool:
         """Returns True when the state is non-finite or MuJoCo flagged bad accelerations or state."""
-        # One reduction per array: a sum is non-finite exactly when an entry is (or the state is huge).
-        if not (math.isfinite(self.data.qpos.sum()) and math.isfinite(self.data.qvel.sum())):
+        if any(self._divergence_warnings.tolist()):
             return True
-        return bool(self.data.warning.number[_DIVERGENCE_WARNINGS].any())
+        # One sum per array: a sum is non-finite exactly when an entry is (or the state is huge). Python's sum of
+        # a short list costs less than numpy's reduction.
+        return not (math.isfinite(sum(self._qpos.tolist())) and math.isfinite(sum(self._qvel.tolist())))
 
     def _get_obs(self) -> dict[str, np.ndarray]:
-        """Returns the measured state and the reference at the current control instant."""
-        q = self.data.qpos[self.qpos_index]  # fancy indexing copies
-        qd = self.data.qvel[self.dof_index]
-        self.scenario.measure(q, qd, self.np_random, self._noise_scale)
-        k = min(self._step_index, self.n_steps)
-        reference = self.reference
-        return {
-            "q": q,
-            "qd": qd,
-            "q_ref": reference.q[k].copy(),
-            "qd_ref": reference.qd[k].copy(),
-            "qdd_ref": reference.qdd[k].copy(),
-        }
+        """Returns the measured state and the reference at the current control instant.
+
+        Every array is new (consecutive observations share no memory, with each other or with the env), so a
+        caller may keep or modify them.
+        """
+        q = self._qpos[self.qpos_index]  # fancy indexing copies
+        qd = self._qvel[self.dof_index]
+        if self._measures:
+            self.scenario.measure(q, qd, self.np_random, self._noise_scale)
+        reference = self._reference_rows[min(self._step_index, self.n_steps)].copy()
+        return {"q": q, "qd": qd, "q_ref": reference[0], "qd_ref": reference[1], "qdd_ref": reference[2]}
 
     def _info(self, clipped: int, diverged: bool) -> dict[str, Any]:
         """Returns the per-step info shared by reset and step."""
         info = {
-            "time": float(self.data.time),
+            "time": self.data.time,
             "clipped": clipped,
             "clipped_total": self._clipped_total,
             "diverged": diverged,
-            "end_effector_position": self.data.site_xpos[self._site_id].copy(),
+            "end_effector_position": self._end_effector.copy(),
         }
         if self.joint_speed_limit is not None:
-            exceeded = int(np.count_nonzero(np.abs(self.data.qvel[self.dof_index]) > self.joint_speed_limit))
+            exceeded = int(np.count_nonzero(np.abs(self._qvel[self.dof_index]) > self.joint_speed_limit))
             self._speed_violations_total += exceeded
             info["speed_limit_exceeded"] = exceeded
             info["speed_limit_exceeded_total"] = self._speed_violations_total
         if self._closures is not None:
             info["loop_closure_error"] = self._closures.gap(self.data)
         if self.robot.platform_pose is not None:
-            info["platform_pose"] = self.robot.platform_pose(self.data.qpos)
+            info["platform_pose"] = self.robot.platform_pose(self._qpos)
         if self._actuator_gain is not None:
             info["actuator_force"] = self._actuator_gain * self.data.act
         return info
@@ -439,6 +452,11 @@ class ArmEnv(MujocoEnv):
     def clip_action(self, tau: np.ndarray) -> np.ndarray:
         """Returns the torque the actuators apply for a command: clipped to their limits."""
         return np.minimum(np.maximum(tau, self._action_low), self._action_high)
+
+    def _clip_into(self, tau: np.ndarray, out: np.ndarray) -> None:
+        """Writes ``clip_action(tau)`` into ``out`` (the same numbers, without the temporaries)."""
+        np.maximum(tau, self._action_low, out=out)
+        np.minimum(out, self._action_high, out=out)
 
     @property
     def torque_limit(self) -> np.ndarray:
