@@ -77,9 +77,12 @@ class ClosedChainRobotModel:
         self._tree = RobotModel(model, [names[j] for j in np.argsort(model.jnt_dofadr)], friction_sign_width)
         self.model = self._tree.model
         self.n = len(self.joints)
-        self._solver = ClosureSolver(self.model, actuated_dofs(self.model, self.joints), closure_guess)
+        # The solver works in the tree's MjData: the kinematics of its last Newton iteration are the tree's at
+        # the solution (one set of kinematics per q).
+        self._solver = ClosureSolver(self.model, actuated_dofs(self.model, self.joints), closure_guess,
+                                     data=self._tree.data)  # fmt: skip
         self._actuated = self._solver.actuated
-        self._cached_q: np.ndarray | None = None
+        self._cached_q: list[float] | None = None
         self._at(self._solver.solved_q.copy())
 
     @property
@@ -104,16 +107,19 @@ class ClosedChainRobotModel:
         q = np.asarray(q, dtype=float)
         if q.shape != (self.n,):
             raise ValueError(f"q must have shape ({self.n},) for joints {self.joints}, got {q.shape}")
-        if self._cached_q is not None and np.array_equal(q, self._cached_q):
+        key = q.tolist()  # compared as lists: np.array_equal's test (element-wise ==) at less cost
+        if key == self._cached_q:
             return
         self._cached_q = None  # the solver's data is about to leave the cached configuration
+        self._tree.assume_position_stage(None)
         try:
             self._qpos, self._map, self._pinv = self._solver.solve(q)
         except LoopClosureError as error:
             raise LoopClosureError(f"joints {list(self.joints)}: {error}") from None
+        self._tree.assume_position_stage(self._qpos)  # the solve left the shared data there
         self._reduced_mass = None
         self._rate_qd = None
-        self._cached_q = q.copy()
+        self._cached_q = key
 
     def full_configuration(self, q: np.ndarray) -> np.ndarray:
         """Returns the tree's qpos that closes the loops at q, shape (nq,), in the current mode.
@@ -134,12 +140,13 @@ class ClosedChainRobotModel:
 
     def _map_rate(self, qd: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Returns dG/dt v, shape (nv,), along the motion qd = G qd_a at the cached q."""
-        if self._rate_qd is None or not np.array_equal(qd, self._rate_qd):
+        key = np.asarray(qd, dtype=float).tolist()
+        if key != self._rate_qd:
             data = self._solver.data  # at the cached configuration since the last solve
             data.qvel[:] = self._map @ qd
             mujoco.mj_comVel(self.model, data)
             self._jacobian_rate = self._solver.closures.jacobian_rate(data)
-            self._rate_qd = np.array(qd, dtype=float)
+            self._rate_qd = key
         rate = np.zeros(self.model.nv)
         rate[self._solver.passive] = -self._pinv @ (self._jacobian_rate @ (self._map @ v))
         return rate

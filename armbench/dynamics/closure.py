@@ -10,6 +10,7 @@ closures closed. ``close_loops`` is the one-call form the env uses at reset.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import mujoco
@@ -41,19 +42,30 @@ class ClosureSolver:
         actuated_dofs: the dofs of the actuated joints, in order.
         start: a full qpos, shape (nq,), near the assembly to follow (it picks the mode); None: the
             model's ``home`` keyframe, else qpos0.
+        data: the MjData of ``model`` to solve in (None: a new one); a caller that shares it finds the
+            position stage (kinematics, com positions) of the last solution there.
 
     Raises:
         ValueError: for equalities other than connect and weld, or a start of the wrong shape.
         LoopClosureError: if the loops cannot be closed at the start, or are singular there.
     """
 
-    def __init__(self, model: mujoco.MjModel, actuated_dofs: np.ndarray, start: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        actuated_dofs: np.ndarray,
+        start: np.ndarray | None = None,
+        data: mujoco.MjData | None = None,
+    ) -> None:
         """Closes the loops at the start; see the class docstring."""
         self.model = model
-        self.data = mujoco.MjData(model)
+        self.data = data if data is not None else mujoco.MjData(model)
         self.closures = LoopClosures(model)
-        self.actuated = np.asarray(actuated_dofs, dtype=int)
+        self.actuated = np.asarray(actuated_dofs, dtype=np.intp)
         self.passive = np.setdiff1d(np.arange(model.nv), self.actuated)
+        # G's actuated rows are the identity whatever q: G is this template with its passive rows filled.
+        self._map_template = np.zeros((model.nv, len(self.actuated)))
+        self._map_template[self.actuated] = np.eye(len(self.actuated))
         self._qpos = self._start(start)
         self.solved_q = self._qpos[self.actuated].copy()
         self._map: np.ndarray | None = None
@@ -81,7 +93,7 @@ class ClosureSolver:
             LoopClosureError: when the walk cannot be completed or ends at a singularity.
         """
         start_q, qpos, velocity_map = self.solved_q, self._qpos.copy(), self._map
-        distance = np.max(np.abs(q - start_q))
+        distance = _largest_magnitude(q - start_q)
         largest = min(1.0, _MAX_STEP / distance) if distance > 0 else 1.0
         done, step = 0.0, largest
         while True:
@@ -115,16 +127,17 @@ class ClosureSolver:
 
     def _newton(self, qpos: np.ndarray, check_mode: bool) -> tuple[np.ndarray, np.ndarray] | None:
         """Returns (qpos, J at qpos) with the passive joints moved to close the loops, or None."""
-        predicted = qpos[self.passive].copy()
+        predicted = qpos[self.passive]  # fancy indexing copies
         for _ in range(_NEWTON_ITERATIONS):
             self.data.qpos[:] = qpos
             mujoco.mj_kinematics(self.model, self.data)
             mujoco.mj_comPos(self.model, self.data)
             residual, jacobian = self.closures.residual_and_jacobian(self.data)
-            if not np.all(np.isfinite(residual)):
+            values = residual.tolist()  # a few numbers: Python's reductions cost less than numpy's
+            if not all(map(math.isfinite, values)):
                 return None
-            if np.max(np.abs(residual), initial=0.0) < _CLOSURE_TOLERANCE:
-                correction = np.max(np.abs(qpos[self.passive] - predicted), initial=0.0)
+            if max(map(abs, values), default=0.0) < _CLOSURE_TOLERANCE:
+                correction = _largest_magnitude(qpos[self.passive] - predicted)
                 return None if check_mode and correction > _MAX_CORRECTION else (qpos, jacobian)
             qpos[self.passive] -= np.linalg.lstsq(jacobian[:, self.passive], residual)[0]
         return None
@@ -140,15 +153,25 @@ class ClosureSolver:
                 f"singularity, or too few closures): J_p has singular values {s.tolist()}"
             )
         pinv = (vt[:m].T / s[:m]) @ u[:, :m].T
-        velocity_map = np.zeros((self.model.nv, len(self.actuated)))
-        velocity_map[self.actuated] = np.eye(len(self.actuated))
+        velocity_map = self._map_template.copy()
         velocity_map[self.passive] = -pinv @ j_a
-        if np.linalg.norm(jacobian @ velocity_map) > 1e-9 * max(1.0, np.linalg.norm(j_a)):
+        if _frobenius(jacobian @ velocity_map) > 1e-9 * max(1.0, _frobenius(j_a)):
             raise LoopClosureError(
                 "the closures constrain the actuated joints themselves: they are not independent "
                 "coordinates of the mechanism (redundant actuation?)"
             )
         return velocity_map, pinv
+
+
+def _largest_magnitude(values: np.ndarray) -> float:
+    """Returns max |v| over the entries (0 for none): np.max(np.abs(values), initial=0) for a few numbers."""
+    return max(map(abs, values.tolist()), default=0.0)
+
+
+def _frobenius(matrix: np.ndarray) -> float:
+    """Returns the Frobenius norm, as np.linalg.norm computes it (the flattened dot product's root)."""
+    flat = matrix.ravel()
+    return math.sqrt(flat.dot(flat))
 
 
 def actuated_dofs(model: mujoco.MjModel, joints: Sequence[str]) -> np.ndarray:

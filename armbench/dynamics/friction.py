@@ -50,6 +50,8 @@ class JointFriction:
         self.viscous = np.array(viscous, dtype=float)
         self.coulomb = np.array(coulomb, dtype=float)
         self.width = float(width)
+        n = len(self.viscous)
+        self._diagonals = (np.arange(n), np.arange(n)), (np.arange(n), np.arange(n, 2 * n))
 
     def torque(self, v: np.ndarray, sign_velocity: np.ndarray | None = None) -> np.ndarray:
         """Returns f = D v + F tanh(s / w), shape (n,), N m (N): the torque friction opposes the motion with.
@@ -63,7 +65,10 @@ class JointFriction:
 
     def regressor(self, v: np.ndarray) -> np.ndarray:
         """Returns Y_f(v), shape (n, 2n), with Y_f(v) (D, F) = f(v): viscous columns first, then Coulomb."""
-        return np.hstack([np.diag(v), np.diag(smooth_sign(v, self.width))])
+        out = np.zeros((len(self.viscous), 2 * len(self.viscous)))
+        viscous, coulomb = self._diagonals
+        out[viscous], out[coulomb] = v, smooth_sign(v, self.width)
+        return out
 
     def parameters(self) -> np.ndarray:
         """Returns (D, F), shape (2n,)."""

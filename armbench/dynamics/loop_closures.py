@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -42,11 +44,17 @@ class LoopClosures:
         self.rows = 3 * len(sides) + 3 * len(self._welds)
         self._jac_p = np.zeros((len(sides), 2, 3, model.nv))
         self._jac_r = np.zeros((len(sides), 2, 3, model.nv))
-        # (point index, body, Jacobian buffers) per side, for the per-point MuJoCo calls.
+        # (point index, body, Jacobian buffers) per side, for the per-point MuJoCo calls; the rotational
+        # Jacobian only where a weld uses it.
+        welded = {closure for closure, _, _ in self._welds}
         self._calls = [
-            (2 * closure + side, int(body), self._jac_p[closure, side], self._jac_r[closure, side])
+            (2 * closure + side, int(body), self._jac_p[closure, side],
+             self._jac_r[closure, side] if closure in welded else None)
             for (closure, side), body in np.ndenumerate(self._bodies)
-        ]
+        ]  # fmt: skip
+        # Both points' bodies in point order and their offsets as columns, for _points.
+        self._point_bodies = self._bodies.ravel().astype(np.intp)
+        self._offset_columns = self._offsets.reshape(-1, 3, 1)
 
     def _sides(self, i: int) -> list[tuple[int, np.ndarray, np.ndarray]]:
         """Returns (body, offset, rotation) of both sides of equality i, in the body frames."""
@@ -67,9 +75,9 @@ class LoopClosures:
 
     def _points(self, data: mujoco.MjData) -> np.ndarray:
         """Returns both points of every closure, world frame, shape (2k, 3), side 1 first."""
-        bodies = self._bodies.ravel()
+        bodies = self._point_bodies
         rotations = data.xmat[bodies].reshape(-1, 3, 3)
-        return data.xpos[bodies] + (rotations @ self._offsets.reshape(-1, 3, 1))[:, :, 0]
+        return data.xpos[bodies] + (rotations @ self._offset_columns)[:, :, 0]
 
     def residual_and_jacobian(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """Returns phi, shape (rows,), and J, shape (rows, nv); needs mj_kinematics, mj_comPos."""
@@ -78,6 +86,8 @@ class LoopClosures:
             mujoco.mj_jac(self.model, data, jac_p, jac_r, points[point], body)
         residual = [(points[0::2] - points[1::2]).ravel()]
         jacobian = [(self._jac_p[:, 0] - self._jac_p[:, 1]).reshape(-1, self.model.nv)]
+        if not self._welds:
+            return residual[0], jacobian[0]
         for closure, rotation_1, rotation_2 in self._welds:
             frames = data.xmat[self._bodies[closure]].reshape(2, 3, 3)
             residual.append(_rotation_vector(frames[0] @ rotation_1, frames[1] @ rotation_2))
@@ -89,16 +99,20 @@ class LoopClosures:
         if not len(self._bodies):
             return 0.0
         points = self._points(data)
-        return float(np.max(np.linalg.norm(points[0::2] - points[1::2], axis=1)))
+        gaps = points[0::2] - points[1::2]
+        # np.linalg.norm(gaps, axis=1)'s arithmetic, without its overhead; the largest root is the root of the
+        # largest square (sqrt is monotone and correctly rounded).
+        return math.sqrt(np.add.reduce(gaps * gaps, axis=1).max())
 
     def jacobian_rate(self, data: mujoco.MjData) -> np.ndarray:
         """Returns dJ/dt, shape (rows, nv), along data.qvel; needs mj_comVel after mj_comPos."""
         points = self._points(data)
         for point, body, jac_p, jac_r in self._calls:
             mujoco.mj_jacDot(self.model, data, jac_p, jac_r, points[point], body)
-        rate = [(self._jac_p[:, 0] - self._jac_p[:, 1]).reshape(-1, self.model.nv)]
-        rate += [self._jac_r[closure, 0] - self._jac_r[closure, 1] for closure, _, _ in self._welds]
-        return np.concatenate(rate)
+        rate = (self._jac_p[:, 0] - self._jac_p[:, 1]).reshape(-1, self.model.nv)
+        if not self._welds:
+            return rate
+        return np.concatenate([rate] + [self._jac_r[closure, 0] - self._jac_r[closure, 1] for closure, _, _ in self._welds])
 
 
 def _matrix(quaternion: np.ndarray) -> np.ndarray:

@@ -117,16 +117,17 @@ class RobotModel:
         self._cached_q = key
         self._mass_valid = self._gravity_valid = self._jacobians_valid = False
 
-    def assume_position_stage(self, qpos: np.ndarray) -> None:
+    def assume_position_stage(self, qpos: np.ndarray | None) -> None:
         """Takes ``self.data`` as holding the position stage at qpos already (kinematics, com positions).
 
         For a caller that shares this model's MjData and has just run those stages at exactly qpos (the
         closure solver of ``ClosedChainRobotModel``), so they are not run twice.
 
         Args:
-            qpos: the configuration ``self.data.qpos`` holds, shape (nq,).
+            qpos: the configuration ``self.data.qpos`` holds, shape (nq,); None: the caller is about to
+                change the data, whose stages are then computed again at the next query.
         """
-        self._cached_q = qpos[self._qpos_index].tolist()
+        self._cached_q = None if qpos is None else qpos[self._qpos_index].tolist()
         self._mass_valid = self._gravity_valid = self._jacobians_valid = False
 
     def _mass(self) -> np.ndarray:
