@@ -150,7 +150,8 @@ def _command_bench(args: argparse.Namespace) -> int:
     output = Path(args.output)
     csv_path = results_path(output, suite.name)
     rows = run_episodes(suite.episodes(), csv_path, jobs=args.jobs, log_dir=Path(args.logs) if args.logs else None,
-                        progress=not args.no_progress, description=f"suite {suite.name}")  # fmt: skip
+                        progress=not args.no_progress, description=f"suite {suite.name}", executor=args.executor,
+                        address=args.address)  # fmt: skip
     report = write_markdown(rows, suite, output / f"{suite.name}.md")
     plots = write_plots(rows, suite, output)
     failed = [row for row in rows if row.get("error")]
@@ -194,7 +195,8 @@ def _command_sweep(args: argparse.Namespace) -> int:
     summaries = []
     for sweep in sweep_set.sweeps:
         rows = run_episodes(sweep.episodes(), results_path(output, sweep.name), jobs=args.jobs,
-                            progress=not args.no_progress, description=sweep.name)  # fmt: skip
+                            progress=not args.no_progress, description=sweep.name, executor=args.executor,
+                            address=args.address)  # fmt: skip
         summary = summarize(sweep, rows)
         summaries.append(summary)
         print(format_summary(summary))
@@ -310,6 +312,15 @@ def _command_statistics(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """Adds --executor and --address (where a suite's episodes run) to a command's parser."""
+    parser.add_argument("--executor", choices=["process", "ray"], default="process",
+                        help="process: worker processes on this machine (default); ray: a Ray cluster, or a local "
+                             "Ray instance of --jobs CPUs (pip install \"armbench[ray]\")")  # fmt: skip
+    parser.add_argument("--address", help="the Ray cluster to run on (ray executor; default: RAY_ADDRESS, else a "
+                                          "local instance)")  # fmt: skip
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Returns the argument parser of the ``armbench`` command."""
     parser = argparse.ArgumentParser(prog="armbench", description="MuJoCo testbed for robot-arm control.")
@@ -347,6 +358,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--output", default="results", help="results directory (default: results/)")
     bench.add_argument("--logs", help="also write one MCAP log per episode into this directory")
     bench.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_executor_arguments(bench)
     bench.set_defaults(handler=_command_bench)
 
     sweep = commands.add_parser("sweep", help="graded robustness sweep of one scenario parameter, or a sweep set")
@@ -364,6 +376,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1, help="worker processes")
     sweep.add_argument("--output", default="results", help="results directory (default: results/)")
     sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_executor_arguments(sweep)
     sweep.set_defaults(handler=_command_sweep)
 
     replay = commands.add_parser("replay", help="summarise, plot, render or verify a run log")

@@ -169,8 +169,9 @@ def measure_suite(steps: int = 5000, jobs: Sequence[int] = SUITE_JOBS) -> dict[s
     throughput = {}
     for count in jobs:
         with tempfile.TemporaryDirectory() as directory:
-            seconds = _timed(lambda: run_episodes(episodes, Path(directory) / "perf.csv", jobs=count, progress=False))
-        throughput[str(count)] = len(episodes) / seconds
+            start = time.perf_counter()
+            run_episodes(episodes, Path(directory) / "perf.csv", jobs=count, progress=False)
+            throughput[str(count)] = len(episodes) / (time.perf_counter() - start)
     return {"episodes": len(episodes), "steps": steps, "episodes_per_second": throughput}
 
 

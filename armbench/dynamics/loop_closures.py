@@ -112,7 +112,8 @@ class LoopClosures:
         rate = (self._jac_p[:, 0] - self._jac_p[:, 1]).reshape(-1, self.model.nv)
         if not self._welds:
             return rate
-        return np.concatenate([rate] + [self._jac_r[closure, 0] - self._jac_r[closure, 1] for closure, _, _ in self._welds])
+        rotations = [self._jac_r[closure, 0] - self._jac_r[closure, 1] for closure, _, _ in self._welds]
+        return np.concatenate([rate, *rotations])
 
 
 def _matrix(quaternion: np.ndarray) -> np.ndarray:

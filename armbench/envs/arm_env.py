@@ -23,9 +23,8 @@ from armbench.envs.tasks import Reference, Task, make_task
 # MuJoCo's own divergence checks (|value| > 1e10 or NaN). They are consecutive codes of mjtWarning, so a slice
 # of data.warning.number is a view of them. Automatic reset is disabled in the plant (armbench.envs.plant), so a
 # diverged state also stays visible as non-finite numbers.
-_DIVERGENCE_CODES = [
-    int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
-]
+_DIVERGENCE_CODES = [int(mujoco.mjtWarning.mjWARN_BADQPOS), int(mujoco.mjtWarning.mjWARN_BADQVEL),
+                     int(mujoco.mjtWarning.mjWARN_BADQACC)]  # fmt: skip
 _DIVERGENCE_WARNINGS = slice(min(_DIVERGENCE_CODES), max(_DIVERGENCE_CODES) + 1)
 
 

@@ -194,3 +194,51 @@ def test_info_end_effector_position_belongs_to_the_returned_state():
     shoulder = env.data.body("upper_arm_link").xpos
     np.testing.assert_allclose((info["end_effector_position"] - shoulder)[[0, 2]],
                                planar_2r.forward_kinematics(obs["q"]), atol=1e-12)  # fmt: skip
+
+
+@pytest.mark.parametrize("robot", list(ROBOTS))
+def test_returned_arrays_are_the_callers_kept_unchanged_and_shared_with_nothing(robot):
+    """Every obs and info array is new: kept ones keep their values, and writing into them changes nothing.
+
+    (dm_control's "consecutive observations don't share memory", extended to the env's own buffers: the
+    reference table and MjData, which the env reuses at every step.)
+    """
+
+    def arrays(obs, info):
+        return [value for value in [*obs.values(), *info.values()] if isinstance(value, np.ndarray)]
+
+    def rollout(scribble):
+        env = ArmEnv(robot, task="sinusoid", scenario="sensor_noise", duration=0.01)
+        kept = [env.reset(seed=0)]
+        for _ in range(4):
+            obs, _, _, _, info = env.step(0.01 * env.torque_limit)
+            kept.append((obs, info))
+        snapshot = [[value.copy() for value in arrays(*step)] for step in kept]
+        buffers = [env.reference.q, env.reference.qd, env.reference.qdd, env.data.qpos, env.data.qvel,
+                   env.data.ctrl, env.data.site_xpos, env.data.xpos]  # fmt: skip
+        for k, step in enumerate(kept):
+            for a, value in enumerate(arrays(*step)):
+                assert not any(np.shares_memory(value, buffer) for buffer in buffers)
+                others = [other for j, later in enumerate(kept[k:]) for b, other in enumerate(arrays(*later))
+                          if (j, b) != (0, a)]  # fmt: skip
+                assert not any(np.shares_memory(value, other) for other in others)
+        for kept_step, values in zip(kept, snapshot, strict=True):
+            for value, copy in zip(arrays(*kept_step), values, strict=True):
+                np.testing.assert_array_equal(value, copy)
+                if scribble:
+                    value[...] = 1e3  # the caller's to modify
+        second = [env.reset(seed=0)[0]]  # the next episode: the env's tables and buffers must be as they were
+        second += [env.step(0.01 * env.torque_limit)[0] for _ in range(5)]
+        return second
+
+    for untouched, scribbled in zip(rollout(False), rollout(True), strict=True):
+        for key in untouched:
+            np.testing.assert_array_equal(untouched[key], scribbled[key])
+
+
+def test_the_divergence_check_reads_exactly_mujocos_bad_state_warnings():
+    """The env reads a slice of data.warning: it holds the bad qpos, qvel and qacc codes and nothing else."""
+    from armbench.envs.arm_env import _DIVERGENCE_WARNINGS
+
+    bad = {mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC}
+    assert set(range(len(mujoco.MjData(ArmEnv("planar_2r").model).warning))[_DIVERGENCE_WARNINGS]) == set(map(int, bad))
