@@ -1,7 +1,7 @@
 """The closed loop: env + controller, one control step at a time, with the history (and the log) of each step.
 
 This is the only episode loop in armbench: ``armbench run``, the benchmark suites, ``replay --verify``, the
-overhead benchmark and the control-theory tests all step ``ClosedLoop``, so what the tests check is what
+``perf`` benchmark and the control-theory tests all step ``ClosedLoop``, so what the tests check is what
 users run.
 
 Sample k of the history is the state at control instant t_k (before the step), the reference there, the

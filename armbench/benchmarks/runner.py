@@ -9,7 +9,8 @@ Executors (``EXECUTORS``), one function each, all yielding the rows of ``run_one
   their parent: if it dies, even by SIGKILL, they exit within a second instead of running on.
 - ``ray``: Ray tasks (``pip install "armbench[ray]"``) on the cluster at ``address``, or on a local Ray
   instance started for the run (``jobs`` CPUs) when there is none. Every node needs the same armbench (a row
-  computed by other code would carry another ``code_hash``: the run stops with an error saying so).
+  computed by other code would carry another ``code_hash``: the run stops with an error saying so). Ray leaves
+  native threads in the calling process: fork no process pool from it afterwards (the command line exits).
 
 An episode that raises becomes a row with its ``error``; a worker that dies (killed, out of memory) costs its
 episode only, whose row says so.

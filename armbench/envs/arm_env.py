@@ -67,6 +67,8 @@ class ArmEnv(MujocoEnv):
     ``Dict`` of float64 arrays of shape (n,), in joint units (rad, rad/s, rad/s^2; m for prismatic joints):
     ``q`` and ``qd`` (measured: the scenario may add noise and quantise q), ``q_ref``, ``qd_ref`` and
     ``qdd_ref`` (the task's reference at the current time). Passive joints of closed chains are not observed.
+    Every array that ``reset`` and ``step`` return (in the observation and in ``info``) is new: a kept one keeps its
+    values, consecutive observations share no memory, and writing into one changes nothing in the env.
 
     ## Rewards
     ``reward = -(w_tracking * |q_ref - q|^2 + w_effort * |tau / tau_max|^2)`` with the true q and the
