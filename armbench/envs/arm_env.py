@@ -244,6 +244,7 @@ class ArmEnv(MujocoEnv):
         self._torque_limit = np.abs(model.actuator_ctrlrange).max(axis=1)
         limits = self.robot.joint_speed_limits
         self.joint_speed_limit = None if limits is None else np.asarray(limits, dtype=float)
+        self._speed_limits = None if limits is None else self.joint_speed_limit.tolist()
         self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
         self._closures = LoopClosures(model) if model.neq else None
         self._bind_data()
@@ -431,7 +432,8 @@ class ArmEnv(MujocoEnv):
             "end_effector_position": self._end_effector.copy(),
         }
         if self.joint_speed_limit is not None:
-            exceeded = int(np.count_nonzero(np.abs(self._qvel[self.dof_index]) > self.joint_speed_limit))
+            speeds = self._qvel[self.dof_index].tolist()  # a few joints: Python compares them at less cost
+            exceeded = sum(abs(speed) > limit for speed, limit in zip(speeds, self._speed_limits, strict=True))
             self._speed_violations_total += exceeded
             info["speed_limit_exceeded"] = exceeded
             info["speed_limit_exceeded_total"] = self._speed_violations_total
