@@ -173,7 +173,8 @@ def _ray_results(tasks: list[Task], jobs: int, address: str | None = None) -> It
                 row = ray.get(done[0])
             except Exception as error:  # the worker died (killed, out of memory) or Ray lost the task
                 row = _row_of(task[0], task[1])
-                row.update(error=f"{type(error).__name__}: {str(error).strip().splitlines()[0]}", diverged="")
+                first_line = (str(error).strip().splitlines() or [""])[0]
+                row.update(error=f"{type(error).__name__}: {first_line}", diverged="")
                 row["reason"] = "the Ray task failed before the episode returned a row"
             if row.get("code_hash") != code:
                 raise ExecutorError(
