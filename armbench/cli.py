@@ -1,6 +1,6 @@
 """The ``armbench`` command.
 
-Subcommands: list, gains, run, view, bench, sweep, replay, overhead, capability, statistics.
+Subcommands: list, gains, run, view, bench, sweep, replay, perf (alias overhead), capability, statistics.
 """
 
 from __future__ import annotations
@@ -186,7 +186,7 @@ def _command_bench(args: argparse.Namespace) -> int:
     csv_path = results_path(output, suite.name)
     log_dir = Path(args.logs) if args.logs else None
     rows = run_episodes(suite.episodes(), csv_path, jobs=args.jobs, log_dir=log_dir, progress=not args.no_progress,
-                        description=f"suite {suite.name}")  # fmt: skip
+                        description=f"suite {suite.name}", executor=args.executor, address=args.address)  # fmt: skip
     report = write_markdown(rows, suite, output / f"{suite.name}.md")
     plots = write_plots(rows, suite, output)
     page = write_html(rows, suite, output / f"{suite.name}.html", plots, log_dir)
@@ -232,7 +232,8 @@ def _command_sweep(args: argparse.Namespace) -> int:
     summaries, plots = [], []
     for sweep in sweep_set.sweeps:
         rows = run_episodes(sweep.episodes(), results_path(output, sweep.name), jobs=args.jobs,
-                            progress=not args.no_progress, description=sweep.name)  # fmt: skip
+                            progress=not args.no_progress, description=sweep.name, executor=args.executor,
+                            address=args.address)  # fmt: skip
         summary = summarize(sweep, rows)
         summaries.append(summary)
         print(format_summary(summary))
@@ -272,11 +273,12 @@ def _command_replay(args: argparse.Namespace) -> int:
     return 0
 
 
-def _command_overhead(args: argparse.Namespace) -> int:
-    """Measures the cost of a control step against a bare mj_step loop on the same model."""
-    from armbench.benchmarks.overhead import format_overhead, measure_overhead
+def _command_perf(args: argparse.Namespace) -> int:
+    """Measures the cost of a control step against a bare mj_step loop on the same model, and suite throughput."""
+    from armbench.benchmarks.perf import as_report, format_report, measure
 
-    print(format_overhead(measure_overhead(args.robots or None, steps=args.steps)))
+    results = measure(args.robots or None, steps=args.steps, repeats=args.repeats)
+    print(strict_json(as_report(results)) if args.json else format_report(results))
     return 0
 
 
@@ -349,6 +351,15 @@ def _command_statistics(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """Adds --executor and --address (where a suite's episodes run) to a command's parser."""
+    parser.add_argument("--executor", choices=["process", "ray"], default="process",
+                        help="process: worker processes on this machine (default); ray: a Ray cluster, or a local "
+                             "Ray instance of --jobs CPUs (pip install \"armbench[ray]\")")  # fmt: skip
+    parser.add_argument("--address", help="the Ray cluster to run on (ray executor; default: RAY_ADDRESS, else a "
+                                          "local instance)")  # fmt: skip
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Returns the argument parser of the ``armbench`` command."""
     parser = argparse.ArgumentParser(prog="armbench", description="MuJoCo testbed for robot-arm control.")
@@ -403,6 +414,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--output", default="results", help="results directory (default: results/)")
     bench.add_argument("--logs", help="also write one MCAP log per episode into this directory")
     bench.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_executor_arguments(bench)
     bench.set_defaults(handler=_command_bench)
 
     sweep = commands.add_parser("sweep", help="graded robustness sweep of one scenario parameter, or a sweep set")
@@ -420,6 +432,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1, help="worker processes")
     sweep.add_argument("--output", default="results", help="results directory (default: results/)")
     sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_executor_arguments(sweep)
     sweep.set_defaults(handler=_command_sweep)
 
     replay = commands.add_parser("replay", help="summarise, plot, render or verify a run log")
@@ -430,10 +443,14 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--verify", action="store_true", help="re-simulate and compare with the log")
     replay.set_defaults(handler=_command_replay)
 
-    overhead = commands.add_parser("overhead", help="cost of env.step + controller.act vs bare mj_step")
-    overhead.add_argument("robots", nargs="*", help="robots to measure (default: all)")
-    overhead.add_argument("--steps", type=int, default=5000, help="control steps per measurement")
-    overhead.set_defaults(handler=_command_overhead)
+    # `overhead` was this command's name before it measured every law, the references and the suite throughput.
+    perf = commands.add_parser("perf", aliases=["overhead"],
+                               help="µs per control step vs bare mj_step (env, every law, episode, log), throughput")
+    perf.add_argument("robots", nargs="*", help="robots to measure (default: all)")
+    perf.add_argument("--steps", type=int, default=5000, help="control steps per run (default: 5000)")
+    perf.add_argument("--repeats", type=int, default=3, help="runs per figure, the fastest counts (default: 3)")
+    perf.add_argument("--json", action="store_true", help="print the figures as one JSON object")
+    perf.set_defaults(handler=_command_perf)
 
     capability = commands.add_parser(
         "capability", help="largest force along a direction (Weihmann 2011), checked in MuJoCo"
