@@ -1,4 +1,9 @@
-"""The ``armbench`` command: list | gains | run | bench | replay | overhead | statistics."""
+"""The ``armbench`` command: list | gains | run | bench | sweep | replay | overhead | capability | statistics.
+
+Every input is checked where it enters: the options by their argparse types here, the names, gains, task
+parameters and files by the library, so a bad input ends in one line on stderr and exit status 2, never
+a traceback; ``--json`` prints strict JSON (``strict_json``).
+"""
 
 from __future__ import annotations
 
@@ -14,8 +19,81 @@ import json  # noqa: E402
 import math  # noqa: E402
 import signal  # noqa: E402
 import sys  # noqa: E402
+from collections.abc import Callable  # noqa: E402
 from pathlib import Path  # noqa: E402
-from typing import Any  # noqa: E402
+from typing import Any, NoReturn  # noqa: E402
+
+from armbench import checks  # noqa: E402
+
+# File types matplotlib writes (``--plot``): the suffix picks the format, so the file is the path given.
+PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff", ".webp")
+VIDEO_SUFFIXES = (".mp4", ".gif")
+# The most seeds per sweep level and law, and the largest video frame rate: far beyond use, small enough
+# that a typo does not build millions of episodes or frames.
+MAX_SEEDS = 1000
+MAX_FPS = 1000
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line (what ``main`` promises), with exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        """Prints ``armbench run: error: <message> (see 'armbench run --help')`` and exits with status 2."""
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def _number_type(valid: checks.Range = checks.FINITE, unit: str = "", integer: bool = False) -> Callable[[str], Any]:
+    """Returns an argparse type: text -> a finite number (or an integer) in ``valid``, else a clear error."""
+
+    def parse(text: str) -> float | int:
+        try:
+            value: Any = int(text) if integer else float(text)
+        except ValueError:
+            value = text
+        check = checks.integer if integer else checks.number
+        try:
+            return check(value, "value", valid, unit)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error).removeprefix("value ")) from None
+
+    return parse
+
+
+def _seed_type(text: str) -> int:
+    """Returns a seed (an integer in [0, 2^63)) from the command line."""
+    return _number_type(checks.Range(0, checks.SEED_LIMIT, high_open=True), integer=True)(text)
+
+
+_POSITIVE_TIME = _number_type(checks.POSITIVE, "s")
+_POSITIVE_COUNT = _number_type(checks.Range(1), integer=True)
+
+
+def _output_file(flag: str, path: str | None, suffixes: tuple[str, ...] | None = None) -> None:
+    """Checks a file the command will write: not a folder, in a folder that exists, with a known suffix.
+
+    Raises:
+        ValueError: naming the flag and what is wrong, before anything is computed.
+    """
+    if path is None:
+        return
+    target = Path(path)
+    if target.is_dir():
+        example = target / ("out" + (suffixes or ("",))[0])
+        raise ValueError(f"{flag} {path!r} is a folder; give a file name, e.g. {str(example)!r}")
+    if not target.parent.is_dir():
+        raise ValueError(f"{flag} {path!r}: the folder {str(target.parent)!r} does not exist")
+    if suffixes is not None and target.suffix.lower() not in suffixes:
+        raise ValueError(f"{flag} {path!r} must end in one of {', '.join(suffixes)}")
+
+
+def _output_folder(flag: str, path: str | None) -> None:
+    """Checks a folder the command will write into (created if missing): it is not a file.
+
+    Raises:
+        ValueError: naming the flag, when the path exists and is not a folder.
+    """
+    if path is not None and Path(path).exists() and not Path(path).is_dir():
+        raise ValueError(f"{flag} {path!r} is not a folder")
 
 
 def _key_values(pairs: list[str], what: str) -> dict[str, Any]:
@@ -43,6 +121,8 @@ def strict_json(value: Any) -> str:
     """Returns value as strict JSON: NaN and infinities (a metric that does not exist) become null."""
 
     def clean(item: Any) -> Any:
+        if hasattr(item, "tolist") and not isinstance(item, (str, bytes)):  # numpy arrays and scalars
+            item = item.tolist()
         if isinstance(item, float) and not math.isfinite(item):
             return None
         if isinstance(item, dict):
@@ -114,6 +194,7 @@ def _command_run(args: argparse.Namespace) -> int:
     from armbench.benchmarks.episode import RunConfig, run_episode
     from armbench.benchmarks.metrics import format_metrics
 
+    _output_file("--output", args.output)
     config = RunConfig(
         robot=args.robot,
         controller=args.controller,
@@ -146,6 +227,8 @@ def _command_bench(args: argparse.Namespace) -> int:
     from armbench.benchmarks.runner import results_path, run_episodes
     from armbench.benchmarks.suite import load_suite
 
+    _output_folder("--output", args.output)
+    _output_folder("--logs", args.logs)
     suite = load_suite(args.suite)
     output = Path(args.output)
     csv_path = results_path(output, suite.name)
@@ -178,6 +261,7 @@ def _command_sweep(args: argparse.Namespace) -> int:
         summarize,
     )
 
+    _output_folder("--output", args.output)
     if args.set:
         sweep_set = load_sweep_set(args.set)
     else:
@@ -185,8 +269,6 @@ def _command_sweep(args: argparse.Namespace) -> int:
                                             ("--vary", args.vary), ("--levels", args.levels)) if not value]  # fmt: skip
         if missing:
             raise ValueError(f"sweep needs {', '.join(missing)} (or --set NAME for a sweep set)")
-        if args.seeds < 1:
-            raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
         sweep = Sweep(args.robot, args.task, tuple(args.controller), args.vary, parse_levels(args.levels),
                       tuple(range(args.seeds)), args.scenario, args.metric, args.threshold, args.duration)  # fmt: skip
         sweep_set = SweepSet(sweep.name, (sweep,))
@@ -212,6 +294,8 @@ def _command_replay(args: argparse.Namespace) -> int:
     from armbench.benchmarks import replay
     from armbench.record import read_log
 
+    _output_file("--plot", args.plot, PLOT_SUFFIXES)
+    _output_file("--video", args.video, VIDEO_SUFFIXES)
     log = read_log(args.log)
     print(replay.summary(log))
     if args.plot:
@@ -235,7 +319,10 @@ def _command_replay(args: argparse.Namespace) -> int:
 def _command_overhead(args: argparse.Namespace) -> int:
     """Measures the cost of a control step against a bare mj_step loop on the same model."""
     from armbench.benchmarks.overhead import format_overhead, measure_overhead
+    from armbench.envs.robots import get_robot
 
+    for robot in args.robots:
+        get_robot(robot)  # an unknown name lists the valid ones
     print(format_overhead(measure_overhead(args.robots or None, steps=args.steps)))
     return 0
 
@@ -244,24 +331,25 @@ def _command_capability(args: argparse.Namespace) -> int:
     """Prints the largest force the robot can apply along a direction, checked in MuJoCo."""
     from armbench.analysis.capability_report import answer
 
+    _output_file("--plot", args.plot, PLOT_SUFFIXES)
     fixed = {}
     for pair in args.fix:
         name, sep, text = pair.partition("=")
         try:
-            fixed[name] = float(text)
+            fixed[name] = checks.number(float(text), "value")
         except ValueError:
-            raise ValueError(f"--fix {pair!r} must look like NAME=VALUE (e.g. rail=0.3)") from None
+            raise ValueError(f"--fix {pair!r} must look like NAME=VALUE, a finite number (e.g. rail=0.3)") from None
         if not sep or not name:
             raise ValueError(f"--fix {pair!r} must look like NAME=VALUE (e.g. rail=0.3)")
     pose = None
     if args.pose is not None:
         try:
-            pose = [float(part) for part in args.pose.split(",")]
+            pose = [checks.number(float(part), "value") for part in args.pose.split(",")]
         except ValueError:
-            raise ValueError(f"--pose {args.pose!r} must be comma-separated numbers (e.g. 0.25,0.1443376,0)") from None
+            raise ValueError(f"--pose {args.pose!r} must be finite numbers, e.g. 0.25,0.14,0") from None
     result = answer(args.robot, args.variant, args.direction, args.mode, args.free, args.box, pose, fixed, args.plot)
     if args.json:
-        print(json.dumps(result))
+        print(strict_json(result))
         return 0
     label = args.robot + (f"/{args.variant}" if args.variant else "")
     force = "unbounded" if result["force"] is None else f"{result['force']:.4f} N"
@@ -285,6 +373,7 @@ def _command_statistics(args: argparse.Namespace) -> int:
 
     from armbench.analysis.statistics import format_statistics, torque_statistics
 
+    _output_file("--plot", args.plot, PLOT_SUFFIXES)
     start = time.perf_counter()
     speed = _parse_value(args.speed) if args.speed is not None else None
     acceleration = _parse_value(args.acceleration) if args.acceleration is not None else None
@@ -300,7 +389,7 @@ def _command_statistics(args: argparse.Namespace) -> int:
 
         plot = str(plot_torque_statistics(stats, args.plot))
     if args.json:
-        print(json.dumps({**stats.to_dict(), "plot": plot}, allow_nan=False))
+        print(strict_json({**stats.to_dict(), "plot": plot}))
         return 0
     print(format_statistics(stats))
     print(f"{stats.samples} samples in {elapsed:.2f} s")
@@ -311,7 +400,7 @@ def _command_statistics(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """Returns the argument parser of the ``armbench`` command."""
-    parser = argparse.ArgumentParser(prog="armbench", description="MuJoCo testbed for robot-arm control.")
+    parser = _Parser(prog="armbench", description="MuJoCo testbed for robot-arm control.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     listing = commands.add_parser("list", help="robots, controllers, tasks, scenarios and suites")
@@ -332,17 +421,18 @@ def build_parser() -> argparse.ArgumentParser:
                      help="override a gain; a comma list gives one value per joint (repeatable)")  # fmt: skip
     run.add_argument("--task-param", action="append", default=[], metavar="NAME=VALUE",
                      help="override a task parameter (repeatable)")  # fmt: skip
-    run.add_argument("--duration", type=float, help="episode length, s (default: the task's)")
-    run.add_argument("--seed", type=int, default=0)
-    run.add_argument("--timestep", type=float, help="physics timestep, s (default: the model's)")
-    run.add_argument("--control-period", type=float, help="control period, s (default: the robot's)")
-    run.add_argument("--initial-noise", type=float, default=0.0, help="start perturbation half-width")
+    run.add_argument("--duration", type=_POSITIVE_TIME, help="episode length, s (default: the task's)")
+    run.add_argument("--seed", type=_seed_type, default=0, help="an integer in [0, 2^63) (default: 0)")
+    run.add_argument("--timestep", type=_POSITIVE_TIME, help="physics timestep, s (default: the model's)")
+    run.add_argument("--control-period", type=_POSITIVE_TIME, help="control period, s (default: the robot's)")
+    run.add_argument("--initial-noise", type=_number_type(checks.NON_NEGATIVE), default=0.0,
+                     help="start perturbation half-width, joint units (default: 0)")  # fmt: skip
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
     run.set_defaults(handler=_command_run)
 
     bench = commands.add_parser("bench", help="run a benchmark suite and write its report")
     bench.add_argument("--suite", default="default", help="a shipped suite name or a TOML file")
-    bench.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1, help="worker processes")
+    bench.add_argument("--jobs", "-j", type=_POSITIVE_COUNT, default=os.cpu_count() or 1, help="worker processes")
     bench.add_argument("--output", default="results", help="results directory (default: results/)")
     bench.add_argument("--logs", help="also write one MCAP log per episode into this directory")
     bench.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -354,28 +444,31 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("-t", "--task", help="task name")
     sweep.add_argument("--vary", metavar="KIND.PARAMETER", help="the scenario parameter to vary (armbench list)")
     sweep.add_argument("--levels", metavar="START:STOP:COUNT", help="its levels, evenly spaced, ends included")
-    sweep.add_argument("--seeds", type=int, default=5, help="seeds per level and law (default: 5)")
+    sweep.add_argument("--seeds", type=_number_type(checks.Range(1, MAX_SEEDS), integer=True), default=5,
+                       help=f"seeds per level and law, 1 to {MAX_SEEDS} (default: 5)")  # fmt: skip
     sweep.add_argument("--scenario", default="nominal", help="the condition the varied parameter adds to")
     sweep.add_argument("--metric", help="the metric judged (default: the task's headline)")
-    sweep.add_argument("--threshold", type=float, help="success: metric <= threshold (default per metric)")
-    sweep.add_argument("--duration", type=float, help="episode length, s (default: the task's)")
+    sweep.add_argument("--threshold", type=_number_type(), help="success: metric <= threshold (default per metric)")
+    sweep.add_argument("--duration", type=_POSITIVE_TIME, help="episode length, s (default: the task's)")
     sweep.add_argument("--set", help="a shipped sweep set (robustness) or a TOML file: robustness scores")
-    sweep.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1, help="worker processes")
+    sweep.add_argument("--jobs", "-j", type=_POSITIVE_COUNT, default=os.cpu_count() or 1, help="worker processes")
     sweep.add_argument("--output", default="results", help="results directory (default: results/)")
     sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
     sweep.set_defaults(handler=_command_sweep)
 
     replay = commands.add_parser("replay", help="summarise, plot, render or verify a run log")
     replay.add_argument("log", help="an MCAP file written by armbench run")
-    replay.add_argument("--plot", metavar="FILE.png", help="plot q vs q_ref, error and torque per joint")
+    replay.add_argument("--plot", metavar="FILE.png", help="plot q vs q_ref, error and torque per joint (.png, .pdf, "
+                        ".svg, ...)")  # fmt: skip
     replay.add_argument("--video", metavar="FILE.mp4", help="render the run offscreen (.mp4 or .gif)")
-    replay.add_argument("--fps", type=int, default=30, help="video frame rate (default: 30)")
+    replay.add_argument("--fps", type=_number_type(checks.Range(1, MAX_FPS), integer=True), default=30,
+                        help=f"video frame rate, 1 to {MAX_FPS} (default: 30)")  # fmt: skip
     replay.add_argument("--verify", action="store_true", help="re-simulate and compare with the log")
     replay.set_defaults(handler=_command_replay)
 
     overhead = commands.add_parser("overhead", help="cost of env.step + controller.act vs bare mj_step")
     overhead.add_argument("robots", nargs="*", help="robots to measure (default: all)")
-    overhead.add_argument("--steps", type=int, default=5000, help="control steps per measurement")
+    overhead.add_argument("--steps", type=_POSITIVE_COUNT, default=5000, help="control steps per measurement")
     overhead.set_defaults(handler=_command_overhead)
 
     capability = commands.add_parser(
@@ -383,7 +476,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     capability.add_argument("robot", help="parallel_3rrr, roboturb_planar or planar_2r")
     capability.add_argument("--variant", help="parallel_3rrr: b_actuated, 3rprr or 3rprr_b_actuated")
-    capability.add_argument("--direction", type=float, default=0.0, metavar="DEG",
+    capability.add_argument("--direction", type=_number_type(unit="deg"), default=0.0, metavar="DEG",
                             help="force direction, degrees from the task frame's x axis (default: 0)")  # fmt: skip
     capability.add_argument("--mode", help="pin the working mode: a-h (3-RRR, or sign patterns like mmm), up/down")
     capability.add_argument("--free", nargs="+", action="extend", default=[], metavar="WHAT",
@@ -397,9 +490,12 @@ def build_parser() -> argparse.ArgumentParser:
     capability.add_argument("--json", action="store_true", help="print the result as one JSON object")
     capability.set_defaults(handler=_command_capability)
 
+    from armbench.analysis.statistics import MAX_SAMPLES
+
     statistics = commands.add_parser("statistics", help="torque statistics (IP95 per joint and part), Galhano 1992")
     statistics.add_argument("robot", help="robot name (armbench list)")
-    statistics.add_argument("--samples", type=int, default=100_000, help="number of draws (default: 100000)")
+    statistics.add_argument("--samples", type=_number_type(checks.Range(1, MAX_SAMPLES), integer=True), default=100_000,
+                            help=f"number of draws, 1 to {MAX_SAMPLES:,} (default: 100000)")  # fmt: skip
     statistics.add_argument("--space", choices=["joint", "task"],
                             help="draw joint states, or task states through the IK (default: joint; task for a "
                                  "closed chain)")  # fmt: skip
@@ -411,7 +507,7 @@ def build_parser() -> argparse.ArgumentParser:
                             help="exact, or a simplified model: galhano_table_2_2, galhano_table_2_2_fitted")
     statistics.add_argument("--plot", metavar="FILE.png", help="write the histograms here")
     statistics.add_argument("--json", action="store_true", help="print the result as one JSON object")
-    statistics.add_argument("--seed", type=int, default=0)
+    statistics.add_argument("--seed", type=_seed_type, default=0, help="an integer in [0, 2^63) (default: 0)")
     statistics.set_defaults(handler=_command_statistics)
     return parser
 
@@ -425,7 +521,10 @@ def main(argv: list[str] | None = None) -> int:
     """Runs the command line; user errors print one line and return 2, never a traceback."""
     from armbench.record import LogReadError
 
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exit_:  # --help (0), or a usage error the parser printed in one line (2)
+        return exit_.code if isinstance(exit_.code, int) else 2
     signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.handler(args)

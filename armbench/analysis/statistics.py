@@ -22,6 +22,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from armbench import checks
 from armbench.analysis.sampling import (
     SPACES,
     StateRanges,
@@ -39,6 +40,9 @@ from armbench.envs.scenarios import get_scenario
 PARTS = ("inertial", "coriolis", "gravity", "friction")
 # Give up when fewer than this share of the draws is usable (e.g. joint-space draws of a closed chain).
 MIN_ACCEPTANCE = 0.01
+# The most draws of one study: every draw's states and torque parts are kept until the percentiles, about 1 kB
+# per draw on the 7-joint Roboturb (1.0 GB and 25 s for 10^6 draws, measured), so this bounds it near 2 GB.
+MAX_SAMPLES = 2_000_000
 
 
 # -- the torque split -------------------------------------------------------------------------------
@@ -243,12 +247,14 @@ def torque_statistics(
     Raises:
         ValueError: for an unknown robot, space, distribution or model, a robot without task space, the joint
             space of a closed chain (draws of its actuated joints mostly do not assemble), too few usable draws,
-            or samples < 1.
+            or samples outside [1, MAX_SAMPLES].
     """
     if space not in (*SPACES, None):
         raise ValueError(f"unknown space {space!r}; valid: {', '.join(SPACES)}")
-    if not (isinstance(samples, int) and samples >= 1):
-        raise ValueError(f"samples must be a positive integer, got {samples!r}")
+    if not (isinstance(samples, int) and 1 <= samples <= MAX_SAMPLES):
+        raise ValueError(f"samples must be an integer in [1, {MAX_SAMPLES:,}] (about 1 kB of memory each), got "
+                         f"{samples!r}")
+    seed = checks.seed(seed)
     spec = get_robot(robot)
     mj_model = build_plant_spec(spec, get_scenario("nominal")).compile()
     space = space or ("task" if mj_model.neq else "joint")

@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 import armbench
+from armbench import checks
 from armbench.benchmarks.episode_record import from_history
 from armbench.benchmarks.loop import ClosedLoop, History
 from armbench.benchmarks.metrics import episode_metrics
@@ -54,11 +55,24 @@ class RunConfig:
     initial_noise: float = 0.0
 
     def __post_init__(self) -> None:
-        """Writes the scenario in its canonical form, so one condition has one configuration (and one key).
+        """Checks the values' types and ranges, and writes the scenario in its canonical form.
+
+        The canonical scenario gives one condition one configuration (and one key). The names, gains and task
+        parameters are checked further when the episode is built (``make_env``, ``make_controller``).
 
         Raises:
-            ValueError: for an unknown or malformed scenario (the message lists the valid ones).
+            ValueError: for a value of the wrong type or out of range (the message names it), or an unknown or
+                malformed scenario (the message lists the valid ones).
         """
+        for key in ("robot", "controller", "task", "scenario"):
+            checks.text(getattr(self, key), key)
+        object.__setattr__(self, "seed", checks.seed(self.seed))
+        object.__setattr__(self, "gains", checks.table(self.gains, "gains"))
+        object.__setattr__(self, "task_params", checks.table(self.task_params, "task_params"))
+        for key in ("duration", "timestep", "control_period"):
+            object.__setattr__(self, key, checks.optional_number(getattr(self, key), key, checks.POSITIVE, "s"))
+        initial_noise = checks.number(self.initial_noise, "initial_noise", checks.NON_NEGATIVE, "joint units")
+        object.__setattr__(self, "initial_noise", initial_noise)
         object.__setattr__(self, "scenario", get_scenario(self.scenario).name)
 
     def to_dict(self) -> dict[str, Any]:
@@ -118,8 +132,8 @@ def versions() -> dict[str, str]:
     }
 
 
-def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None) -> ArmEnv:
-    """Returns the env of an episode."""
+def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None, max_steps: int | None = None) -> ArmEnv:
+    """Returns the env of an episode (max_steps: the episode length limit, None for ArmEnv's default)."""
     return ArmEnv(
         config.robot,
         task=config.task,
@@ -130,6 +144,7 @@ def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None) -> Ar
         control_period=config.control_period,
         initial_noise=config.initial_noise,
         plant_model=plant_model,
+        max_steps=max_steps,
     )
 
 
@@ -151,6 +166,7 @@ def run_episode(
     log_path: str | Path | None = None,
     plant_model: mujoco.MjModel | None = None,
     controller_model: DynamicsModel | None = None,
+    max_steps: int | None = None,
 ) -> EpisodeResult:
     """Runs one episode and returns its metrics and history; optionally logs it to MCAP.
 
@@ -164,8 +180,10 @@ def run_episode(
             replays the logged one); None: build it.
         controller_model: the controller's model to use instead of ``controller_model_for`` (``--verify``
             replays the logged one); None: build it.
+        max_steps: the most control steps the episode may have (None: ``ArmEnv``'s limit,
+            ``ARMBENCH_LIMIT_MAX_STEPS`` or 1,000,000).
     """
-    env = make_env(config, plant_model)
+    env = make_env(config, plant_model, max_steps)
     model = controller_model if controller_model is not None else controller_model_for(env, config)
     controller = make_controller(config.controller, env, config.gains, model=model)
     recorder = _open_recorder(log_path, env, config, controller, model) if log_path else None

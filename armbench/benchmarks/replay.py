@@ -11,6 +11,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from armbench import checks
 from armbench.benchmarks.episode import RunConfig, run_episode
 from armbench.benchmarks.episode_record import EpisodeRecord, from_arrays
 from armbench.benchmarks.loop import History
@@ -166,7 +167,10 @@ def summary(log: RunLog) -> str:
 
 
 def plot(log: RunLog, path: str | Path) -> Path:
-    """Draws, for each joint, q against q_ref, the error and the applied torque; returns the path."""
+    """Draws, for each joint, q against q_ref, the error and the applied torque; returns the path.
+
+    The file is exactly ``path``, in the format its suffix names (PNG without a suffix).
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -196,7 +200,7 @@ def plot(log: RunLog, path: str | Path) -> Path:
     axes[0, 0].legend(fontsize=8)
     figure.suptitle(f"{meta.get('robot')} / {meta.get('controller')} / {meta.get('task')} / {meta.get('scenario')}")
     figure.tight_layout()
-    figure.savefig(path, dpi=110)
+    figure.savefig(path, dpi=110, format=Path(path).suffix[1:].lower() or "png")  # no suffix: no ".png" added
     plt.close(figure)
     return Path(path)
 
@@ -205,10 +209,13 @@ def video(log: RunLog, path: str | Path, fps: int = 30, width: int = 640, height
     """Renders the logged motion offscreen from the attached model to an .mp4 or .gif file.
 
     Raises:
-        ValueError: for another file extension.
+        ValueError: for another file extension, or a frame rate or size that is not a positive integer.
     """
     import imageio.v2 as imageio
 
+    fps = checks.integer(fps, "fps", checks.Range(1), "frames/s")
+    width, height = (checks.integer(size, name, checks.Range(1, 8192), "pixels")
+                     for size, name in ((width, "width"), (height, "height")))  # fmt: skip
     path = Path(path)
     if path.suffix not in (".mp4", ".gif"):
         raise ValueError(f"video file must end in .mp4 or .gif, got {path.name!r}")
@@ -270,12 +277,14 @@ def checked_config(log: RunLog, limits: Limits | None = None):
     """
     limits = resolve(limits)
     raw, where = log.config, f"{log.path}: config.json"
+    problems = [f"{key} = {str(raw.get(key))[:80]!r} is not {what}" for key, (check, what) in _CONFIG_CHECKS.items()
+                if key in raw and not check(raw[key])]
+    if problems:
+        raise LogReadError(f"{where}: {'; '.join(problems)}")
     try:
         config = RunConfig.from_dict(raw)
     except (TypeError, ValueError) as error:
         raise LogReadError(f"{where}: {error}") from error
-    problems = [f"{key} = {str(raw.get(key))[:80]!r} is not {what}" for key, (check, what) in _CONFIG_CHECKS.items()
-                if key in raw and not check(raw[key])]
     meta = settings(log)
     for key in ("duration", "timestep", "control_period"):
         if _positive(raw.get(key)) and key in meta and not math.isclose(raw[key], meta[key], rel_tol=1e-9):
@@ -327,13 +336,15 @@ def verify(log: RunLog, limits: Limits | None = None) -> Verification:
     it. A log cut short is compared over the steps it holds; the result says so (``complete`` False).
     """
     state = _require(log, STATE)
+    limits = resolve(limits)
     config = checked_config(log, limits)
     controller_model = None  # a simplified belief is rebuilt from the configuration, as the run built it
     if "controller_model.mjb" in log.attachments and not get_scenario(config.scenario).simplified_model:
         controller_mjb = model_from_mjb(log.attachments["controller_model.mjb"],
                                         f"{log.path}: the attachment 'controller_model.mjb'", limits)
         controller_model = robot_model_for(controller_mjb, settings(log)["joints"])
-    result = run_episode(config, plant_model=plant_model(log, limits), controller_model=controller_model)
+    result = run_episode(config, plant_model=plant_model(log, limits), controller_model=controller_model,
+                         max_steps=limits.max_steps)
     history = result.history
     n = min(len(state["t"]), result.steps)
     differences: dict[str, Any] = {}

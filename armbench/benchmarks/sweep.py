@@ -26,7 +26,7 @@ threshold = 1.0                # optional (default: DEFAULT_THRESHOLDS[metric])
 
 from __future__ import annotations
 
-import sys
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,23 +38,22 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from armbench import checks  # noqa: E402
 from armbench.benchmarks.comparison import mean_interval  # noqa: E402
 from armbench.benchmarks.episode import RunConfig  # noqa: E402
 from armbench.benchmarks.metrics import METRICS  # noqa: E402
 from armbench.benchmarks.report import headline_metric  # noqa: E402
 from armbench.benchmarks.results import check_name  # noqa: E402
-from armbench.benchmarks.suite import SUITES_DIR, Episode, cell_is_random  # noqa: E402
+from armbench.benchmarks.suite import SUITES_DIR, Episode, cell_is_random, check_episode_length, read_toml  # noqa: E402
 from armbench.controllers import get_controller_class  # noqa: E402
 from armbench.envs.robots import get_robot  # noqa: E402
 from armbench.envs.scenarios import get_scenario, scenario_parameters, with_level  # noqa: E402
 from armbench.envs.tasks import TASKS  # noqa: E402
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
-
 SWEEPS_DIR = SUITES_DIR.parent / "sweeps"
+# The most levels of one sweep: far beyond use (the shipped set has 6), small enough that a typo in a count
+# does not build millions of episodes.
+MAX_LEVELS = 1000
 # What success means by default, per metric: the tool within 5 mm RMS of its path (a tenth of the default
 # circles' radius), the revolute joints within 0.02 rad (about 1 degree) RMS.
 DEFAULT_THRESHOLDS = {"tool_rms_error_mm": 5.0, "rms_error_rad": 0.02, "rms_error_m": 0.005}
@@ -64,7 +63,7 @@ def parse_levels(text: str | Sequence[float]) -> tuple[float, ...]:
     """Returns the levels of ``start:stop:count`` (inclusive, evenly spaced) or of a list of numbers.
 
     Raises:
-        ValueError: for a malformed text, a count below 1, or a non-finite level.
+        ValueError: for a malformed text, a count outside [1, MAX_LEVELS], or a level that is not a finite number.
     """
     if isinstance(text, str):
         parts = text.split(":")
@@ -74,13 +73,15 @@ def parse_levels(text: str | Sequence[float]) -> tuple[float, ...]:
             start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
         except ValueError:
             raise ValueError(f"levels {text!r} must look like START:STOP:COUNT, e.g. 0:0.5:6") from None
-        if count < 1:
-            raise ValueError(f"levels {text!r}: the count must be >= 1")
+        if not 1 <= count <= MAX_LEVELS:
+            raise ValueError(f"levels {text!r}: the count must be in [1, {MAX_LEVELS}]")
+        if not (math.isfinite(start) and math.isfinite(stop)):
+            raise ValueError(f"levels {text!r} must be finite numbers")
         levels = np.linspace(start, stop, count) if count > 1 else np.array([start])
+    elif isinstance(text, (list, tuple, np.ndarray)) and 1 <= len(text) <= MAX_LEVELS:
+        levels = checks.numbers(text, "levels")
     else:
-        levels = np.asarray(text, dtype=float)
-    if not levels.size or not np.isfinite(levels).all():
-        raise ValueError(f"levels {text!r} must be finite numbers")
+        raise ValueError(f"levels must be START:STOP:COUNT or a list of 1 to {MAX_LEVELS} numbers, got {text!r}")
     return tuple(float(f"{level:.12g}") for level in levels)
 
 
@@ -112,7 +113,24 @@ class Sweep:
     duration: float | None = None
 
     def __post_init__(self) -> None:
-        """Checks every name and fills the metric and threshold defaults."""
+        """Checks every name and value and fills the metric and threshold defaults.
+
+        Raises:
+            ValueError: naming the bad value.
+        """
+        for key in ("robot", "task", "vary", "base_scenario"):
+            checks.text(getattr(self, key), f"sweep {key}")
+        object.__setattr__(self, "controllers", checks.names(list(self.controllers), "sweep controllers"))
+        object.__setattr__(self, "seeds", tuple(checks.seed(seed, "a sweep seed") for seed in self.seeds))
+        object.__setattr__(self, "levels", tuple(checks.number(level, "a sweep level") for level in self.levels))
+        object.__setattr__(self, "duration", checks.optional_number(self.duration, "sweep duration", checks.POSITIVE,
+                                                                    "s"))  # fmt: skip
+        if self.metric is not None:
+            checks.text(self.metric, "sweep metric")
+        if self.threshold is not None:
+            checks.number(self.threshold, "sweep threshold")
+        if len(set(self.seeds)) != len(self.seeds):
+            raise ValueError(f"sweep seeds repeat a seed: {list(self.seeds)}")
         get_robot(self.robot)
         if self.task not in TASKS:
             raise ValueError(f"unknown task {self.task!r}; valid tasks: {', '.join(TASKS)}")
@@ -125,6 +143,7 @@ class Sweep:
             raise ValueError(f"cannot vary {self.vary!r}; valid scenario parameters: {', '.join(valid)}")
         for level in self.levels:
             get_scenario(with_level(self.base_scenario, self.vary, level))  # every level must be valid
+        check_episode_length(self.duration, (self.robot,), tuple(self.scenario(level) for level in self.levels))
         metric = self.metric or headline_metric(self.task)
         if metric not in METRICS:
             raise ValueError(f"unknown metric {metric!r}; valid metrics: {', '.join(METRICS)}")
@@ -259,13 +278,7 @@ def load_sweep_set(name_or_path: str) -> SweepSet:
         if not path.exists():
             shipped = ", ".join(sorted(p.stem for p in SWEEPS_DIR.glob("*.toml")))
             raise ValueError(f"unknown sweep set {name_or_path!r}; shipped sets: {shipped}")
-    if not path.is_file():
-        raise ValueError(f"sweep set file {str(path)!r} does not exist")
-    try:
-        raw = tomllib.loads(path.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
-        raise ValueError(f"sweep set file {str(path)!r} is not valid TOML: {error}") from error
-    return parse_sweep_set(raw, path.stem)
+    return parse_sweep_set(read_toml(path, "sweep set file"), path.stem)
 
 
 _SET_KEYS = {"name", "robot", "task", "controllers", "seeds", "scenario", "duration", "sweeps"}
@@ -273,25 +286,37 @@ _SWEEP_KEYS = {"vary", "levels", "metric", "threshold"}
 
 
 def parse_sweep_set(raw: Mapping[str, Any], default_name: str = "sweeps") -> SweepSet:
-    """Returns the sweep set a parsed TOML table describes (see the module docstring)."""
+    """Returns the sweep set a parsed TOML table describes (see the module docstring).
+
+    Raises:
+        ValueError: naming the key and the bad value.
+    """
+    checks.table(raw, "a sweep set")
     unknown = sorted(set(raw) - _SET_KEYS)
     if unknown:
         raise ValueError(f"unknown sweep set key(s) {unknown}; valid keys: {sorted(_SET_KEYS)}")
     missing = [key for key in ("robot", "task", "controllers", "sweeps") if key not in raw]
     if missing:
         raise ValueError(f"sweep set lacks {missing}")
+    controllers = checks.names(raw["controllers"], "sweep set key 'controllers'")
+    seeds = raw.get("seeds", [0, 1, 2, 3, 4])
+    if not isinstance(seeds, list) or not seeds:
+        raise ValueError(f"sweep set key 'seeds' must be a non-empty list of integers >= 0, got {seeds!r}")
+    entries = raw["sweeps"]
+    if not isinstance(entries, list) or not entries:
+        raise ValueError(f"sweep set key 'sweeps' must be a non-empty list of tables ([[sweeps]]), got {entries!r}")
     sweeps = []
-    for entry in raw["sweeps"]:
+    for number, entry in enumerate(entries, start=1):
+        checks.table(entry, f"sweep entry {number}")
         unknown = sorted(set(entry) - _SWEEP_KEYS)
         if unknown or "vary" not in entry or "levels" not in entry:
-            raise ValueError(f"sweep entry {entry}: needs 'vary' and 'levels'; valid keys: {sorted(_SWEEP_KEYS)}")
+            raise ValueError(f"sweep entry {number}: needs 'vary' and 'levels'; valid keys: {sorted(_SWEEP_KEYS)}")
         sweeps.append(Sweep(
-            robot=raw["robot"], task=raw["task"], controllers=tuple(raw["controllers"]), vary=entry["vary"],
-            levels=parse_levels(entry["levels"]), seeds=tuple(int(s) for s in raw.get("seeds", (0, 1, 2, 3, 4))),
-            base_scenario=raw.get("scenario", "nominal"), metric=entry.get("metric"), threshold=entry.get("threshold"),
-            duration=raw.get("duration"),
+            robot=raw["robot"], task=raw["task"], controllers=controllers, vary=entry["vary"],
+            levels=parse_levels(entry["levels"]), seeds=tuple(seeds), base_scenario=raw.get("scenario", "nominal"),
+            metric=entry.get("metric"), threshold=entry.get("threshold"), duration=raw.get("duration"),
         ))  # fmt: skip
-    return SweepSet(check_name(str(raw.get("name", default_name))), tuple(sweeps))
+    return SweepSet(check_name(checks.text(raw.get("name", default_name), "sweep set key 'name'")), tuple(sweeps))
 
 
 def robustness_scores(summaries: Sequence[SweepSummary]) -> dict[str, float]:

@@ -7,6 +7,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from armbench.checks import NON_NEGATIVE, POSITIVE
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
 from armbench.controllers.sliding_surface import sliding_reference
@@ -40,6 +41,9 @@ class SlotineLi:
     name: ClassVar[str]
     description: ClassVar[str] = "Slotine-Li adaptive control (regressor, gradient update, optional projection)"
     per_joint: ClassVar[tuple[str, ...]] = ("kd", "sliding_rate")
+    # K_D > 0 makes dV/dt negative; L > 0 makes e decay on s = 0; gamma = 0 freezes the estimates.
+    gain_ranges: ClassVar[dict] = {"kd": POSITIVE, "sliding_rate": POSITIVE, "adaptation_rate": NON_NEGATIVE,
+                                   "parameter_bound": NON_NEGATIVE}  # fmt: skip
     kd: Any = 10.0
     sliding_rate: Any = 5.0
     adaptation_rate: float = 3.0

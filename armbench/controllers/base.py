@@ -9,6 +9,7 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
+from armbench import checks
 from armbench.controllers.gains import GainContext
 from armbench.dynamics import DynamicsModel
 
@@ -99,35 +100,59 @@ def gain_names(cls: type) -> list[str]:
     return [field.name for field in dataclasses.fields(cls) if field.init]
 
 
+def gain_ranges(cls: type) -> dict[str, checks.Range]:
+    """Returns the valid interval of each gain of a controller class, finite numbers for an undeclared one.
+
+    A law declares what its equations need in a ``gain_ranges`` class attribute (gain name -> ``Range``);
+    a subclass's table adds to (and overrides) its bases'.
+    """
+    ranges: dict[str, checks.Range] = {}
+    for base in reversed(cls.__mro__):
+        ranges.update(base.__dict__.get("gain_ranges", {}))
+    return {name: ranges.get(name, checks.FINITE) for name in gain_names(cls)}
+
+
 def resolve_gains(
     cls: type, n_joints: int, defaults: Mapping[str, Any] | None, overrides: Mapping[str, Any] | None
 ) -> dict[str, Any]:
-    """Returns the gains of a controller: robot defaults updated by the user's overrides.
+    """Returns the gains of a controller: robot defaults updated by the user's overrides, each checked.
 
-    A scalar gain given for a per-joint field is broadcast to all joints. Per-joint fields are those whose
-    default (or robot default) is a sequence, or whose name is listed in the class's ``per_joint`` tuple.
+    A scalar gain given for a per-joint field (one listed in the class's ``per_joint`` tuple) is broadcast to
+    all joints. Any other field takes one number, unless its dataclass default is a sequence (a plug-in's
+    vector gain), then a list of numbers. Every value must be a finite number in the interval the law declares
+    for it (``gain_ranges``).
 
     Raises:
-        ValueError: for an unknown gain name (the message lists the valid ones) or a wrong length.
+        ValueError: for an unknown gain name (the message lists the valid ones), a value that is not a finite
+            number (or list of them), one out of its range, or a wrong length; the message names the gain.
     """
     valid = gain_names(cls)
-    merged = {**(defaults or {}), **(overrides or {})}
+    merged = {**checks.table(defaults or {}, "gains"), **checks.table(overrides or {}, "gains")}
     unknown = sorted(set(merged) - set(valid))
     if unknown:
         raise ValueError(f"unknown gain(s) {unknown} for controller {cls.name!r}; valid gains: {valid}")
     per_joint = set(getattr(cls, "per_joint", ()))
+    vectors = {f.name for f in dataclasses.fields(cls) if isinstance(_default(f), (list, tuple, np.ndarray))}
+    ranges = gain_ranges(cls)
     gains: dict[str, Any] = {}
     for key, value in merged.items():
-        array = np.asarray(value, dtype=float)
+        name = f"gain {key!r} of {cls.name!r}"
         if key in per_joint:
-            if array.ndim == 0:
-                array = np.full(n_joints, float(array))
-            elif array.shape != (n_joints,):
-                raise ValueError(f"gain {key!r} of {cls.name!r} needs 1 or {n_joints} values, got {array.tolist()}")
-            gains[key] = array
+            gains[key] = checks.numbers(value, name, ranges[key], n_joints)
+        elif key in vectors:
+            gains[key] = checks.numbers(value, name, ranges[key])
         else:
-            gains[key] = float(array) if array.ndim == 0 else array
+            gains[key] = checks.number(value, name, ranges[key])
     return gains
+
+
+def _default(field: dataclasses.Field) -> Any:
+    """Returns a dataclass field's default value (None when it has none)."""
+    if field.default is not dataclasses.MISSING:
+        return field.default
+    if field.default_factory is not dataclasses.MISSING:
+        return field.default_factory()
+    return None
 
 
 def make_controller(

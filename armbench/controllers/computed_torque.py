@@ -10,6 +10,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from armbench.checks import POSITIVE
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext, acceleration_gains
 from armbench.dynamics import DynamicsModel
@@ -39,6 +40,8 @@ class ComputedTorque:
     name: ClassVar[str]
     description: ClassVar[str] = "computed torque (inverse dynamics with PD on the acceleration)"
     per_joint: ClassVar[tuple[str, ...]] = ("kp", "kd")
+    # e'' + Kd e' + Kp e = 0 is stable for Kp, Kd > 0, and qd_r divides by Kd.
+    gain_ranges: ClassVar[dict] = {"kp": POSITIVE, "kd": POSITIVE}
     kp: Any = 100.0
     kd: Any = 20.0
 
@@ -86,6 +89,7 @@ class ComputedTorquePlus(ComputedTorque):
     """
 
     description: ClassVar[str] = "computed torque+ (computed torque minus C v, v a filtered error)"
+    gain_ranges: ClassVar[dict] = {"filter_rate": POSITIVE}  # the exact discretisation divides by lam
     filter_rate: float = 20.0
 
     @classmethod

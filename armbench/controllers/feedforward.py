@@ -16,6 +16,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from armbench.checks import POSITIVE
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.pd import PD
 from armbench.controllers.sliding_surface import sliding_reference
@@ -116,6 +117,7 @@ class PDCompensation(_ModelBasedPD):
     """
 
     description: ClassVar[str] = "PD with compensation: model terms on the sliding reference qd_ref + Kd^-1 Kp e"
+    gain_ranges: ClassVar[dict] = {"kd": POSITIVE}  # L = Kd^-1 Kp
 
     def model_torque(self, obs: Observation) -> np.ndarray:
         """Returns M(q) qdd_r + C(q, qd) qd_r + g(q) + f(qd_r)."""

@@ -10,6 +10,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from armbench.checks import NON_NEGATIVE, POSITIVE
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext, pd_gains
 from armbench.dynamics import DynamicsModel
@@ -30,6 +31,8 @@ class PD:
     name: ClassVar[str]
     description: ClassVar[str] = "independent-joint PD, no model"
     per_joint: ClassVar[tuple[str, ...]] = ("kp", "kd")
+    # kp > 0 holds a position; kd = 0 is allowed: the undamped P law is a classroom case of this family.
+    gain_ranges: ClassVar[dict] = {"kp": POSITIVE, "kd": NON_NEGATIVE}
     kp: Any = 100.0
     kd: Any = 10.0
 
@@ -80,6 +83,7 @@ class PID(PD):
 
     description: ClassVar[str] = "PID with anti-windup (conditional integration), no model"
     per_joint: ClassVar[tuple[str, ...]] = ("kp", "kd", "ki")
+    gain_ranges: ClassVar[dict] = {"ki": NON_NEGATIVE}
     ki: Any = 0.0
 
     @classmethod

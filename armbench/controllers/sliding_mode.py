@@ -7,6 +7,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from armbench.checks import NON_NEGATIVE, POSITIVE, Range
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext
 from armbench.controllers.sliding_surface import sliding_reference
@@ -48,6 +49,9 @@ class SlidingMode:
     name: ClassVar[str]
     description: ClassVar[str] = "sliding mode with boundary layer, switching gain from model-error bounds"
     per_joint: ClassVar[tuple[str, ...]] = ("sliding_rate", "layer_gain", "reaching_margin")
+    # Phi = K / layer_gain, and the friction bound divides by 1 - e.
+    gain_ranges: ClassVar[dict] = {"sliding_rate": POSITIVE, "layer_gain": POSITIVE, "reaching_margin": NON_NEGATIVE,
+                                   "model_error": Range(0.0, 1.0, high_open=True)}  # fmt: skip
     sliding_rate: Any = 5.0
     layer_gain: Any = 10.0
     reaching_margin: Any = 0.1

@@ -14,6 +14,7 @@ from gymnasium import spaces
 from gymnasium.envs.mujoco import MujocoEnv
 
 from armbench.dynamics import DynamicsModel, LoopClosures, close_loops, robot_model_for
+from armbench.envs.arguments import check_arguments, episode_steps
 from armbench.envs.plant import build_plant_spec
 from armbench.envs.robot_spec import RobotSpec
 from armbench.envs.robots import get_robot
@@ -121,15 +122,20 @@ class ArmEnv(MujocoEnv):
     | `task` | str | `"step"` | `step`, `quintic`, `sinusoid`, `pose_step`, `circle`, `line` |
     | `scenario` | str or Scenario | `"nominal"` | plant condition |
     | `task_params` | dict | `None` | overrides of the task's parameters |
-    | `duration` | float | `None` | episode length, s (None: the task's default) |
-    | `timestep` | float | `None` | physics timestep, s (None: the MJCF's) |
+    | `duration` | float | `None` | episode length, s, > 0 (None: the task's default) |
+    | `timestep` | float | `None` | physics timestep, s, > 0 (None: the MJCF's) |
     | `control_period` | float | `None` | s, a multiple of the timestep (None: the scenario's, else the robot's) |
-    | `initial_noise` | float | `0.0` | half-width of the uniform start perturbation, joint units |
-    | `reward_tracking_weight` | float | `1.0` | weight of the squared tracking error |
-    | `reward_effort_weight` | float | `0.001` | weight of the squared normalised torque |
+    | `initial_noise` | float | `0.0` | half-width of the uniform start perturbation, joint units, >= 0 |
+    | `reward_tracking_weight` | float | `1.0` | weight of the squared tracking error, >= 0 |
+    | `reward_effort_weight` | float | `0.001` | weight of the squared normalised torque, >= 0 |
     | `plant_model` | MjModel | `None` | simulate this compiled model instead of building one (replay) |
     | `render_mode` | str | `None` | `"rgb_array"`, `"depth_array"` or `"human"` |
-    | `width`, `height` | int | `640`, `480` | render size, pixels |
+    | `width`, `height` | int | `640`, `480` | render size, pixels (1 to 8192) |
+    | `max_steps` | int | `None` | most control steps per episode (None: `ARMBENCH_LIMIT_MAX_STEPS`, else 1,000,000) |
+
+    Every argument is checked on construction (``armbench.envs.arguments``): a wrong type, a non-finite value or
+    one out of range raises ``ValueError`` naming it, and so does an episode of more than ``max_steps`` steps,
+    before its reference is sampled.
 
     ``gymnasium.make("armbench/Planar2R-v0", task="circle", control_period=0.002)``
 
@@ -155,8 +161,17 @@ class ArmEnv(MujocoEnv):
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
+        max_steps: int | None = None,
     ) -> None:
-        """Builds the plant, the task reference and the spaces; see the class docstring."""
+        """Builds the plant, the task reference and the spaces; see the class docstring.
+
+        Raises:
+            ValueError: for an argument of the wrong type or out of range (the message names it), or an
+                episode longer than ``max_steps`` control steps.
+        """
+        check_arguments(robot, task, scenario, task_params, duration, timestep, control_period, initial_noise,
+                        (reward_tracking_weight, reward_effort_weight), plant_model, render_mode,
+                        ArmEnv.metadata["render_modes"], (width, height))  # fmt: skip
         self.robot = get_robot(robot) if isinstance(robot, str) else robot
         self.scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
         self._plant_spec = build_plant_spec(self.robot, self.scenario, timestep)
@@ -189,9 +204,7 @@ class ArmEnv(MujocoEnv):
             task, home, self.robot.task_space, self.robot.task_defaults.get(task), task_params
         )
         self.duration = float(duration if duration is not None else self.task.default_duration)
-        self.n_steps = int(round(self.duration / self.control_period))
-        if self.n_steps < 1:
-            raise ValueError(f"duration ({self.duration} s) is shorter than one control period")
+        self.n_steps = episode_steps(self.duration, self.control_period, max_steps)  # before anything per step
         self.times = self.control_period * np.arange(self.n_steps + 1)
         self.reference: Reference = self.task.reference(self.times)
         box = spaces.Box(-np.inf, np.inf, shape=(self.n_joints,), dtype=np.float64)

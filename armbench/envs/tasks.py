@@ -16,6 +16,8 @@ from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
+from armbench import checks
+from armbench.checks import FINITE, NON_NEGATIVE, POSITIVE, Range
 from armbench.envs.task_space import TaskSpace
 
 
@@ -55,19 +57,59 @@ def ramped_phase(t: np.ndarray, angular_rate: np.ndarray, ramp_time: float) -> t
     return phi, phi_dot, phi_ddot
 
 
-def _per_joint(value: Any, n: int, name: str) -> np.ndarray:
-    """Broadcasts a scalar or a length-n sequence to a float array of shape (n,)."""
-    array = np.asarray(value, dtype=float)
-    if array.ndim == 0:
-        return np.full(n, float(array))
-    if array.shape != (n,):
-        raise ValueError(f"task parameter {name!r} needs 1 or {n} values, got {array.tolist()}")
-    return array
+@dataclass(frozen=True)
+class Parameter:
+    """How a task parameter is checked: the interval of its values and how many values it takes.
+
+    Attributes:
+        valid: the interval every value must lie in.
+        unit: the values' unit, for error messages.
+        size: ``"one"`` (a number), ``"joints"`` (one value for every joint, or one per joint: an array of
+            shape (n,)), ``"coordinates"`` (likewise per task coordinate: shape (m,)), or an int k (exactly k
+            integers: a tuple).
+        optional: None is valid too (the task's own default applies).
+    """
+
+    valid: Range = FINITE
+    unit: str = ""
+    size: str | int = "one"
+    optional: bool = False
+
+    def check(self, value: Any, name: str, count: int | None) -> Any:
+        """Returns the value checked and converted; count is n or m for a per-joint or per-coordinate size.
+
+        Raises:
+            ValueError: naming the parameter, what it must be, and the value.
+        """
+        if value is None and self.optional:
+            return None
+        if self.size == "one":
+            return checks.number(value, name, self.valid, self.unit)
+        if isinstance(self.size, int):
+            try:
+                values = checks.numbers(value, name, self.valid, self.size, self.unit)
+            except ValueError:
+                values = None
+            if values is None or len(values) != self.size or not all(float(x).is_integer() for x in values):
+                raise ValueError(f"{name} must be {self.size} integers {self.valid} ({self.unit}), got {value!r}")
+            return tuple(int(x) for x in values)
+        return checks.numbers(value, name, self.valid, count, self.unit)
+
+
+def parameter_rules(cls: type) -> dict[str, Parameter]:
+    """Returns the rules of a task class's parameters, its own ``rules`` over those of its bases."""
+    rules: dict[str, Parameter] = {}
+    for base in reversed(cls.__mro__):
+        rules.update(base.__dict__.get("rules", {}))
+    return rules
 
 
 @dataclass
 class Task:
     """Base of every task: the start configuration and a reference sampled at given times.
+
+    Every parameter is checked on construction against its rule (``rules``, merged along the class
+    hierarchy by ``parameter_rules``): the right type, finite, in range, the right number of values.
 
     Attributes:
         home: start configuration of the robot, shape (n,), joint units.
@@ -78,8 +120,26 @@ class Task:
     description: ClassVar[str]
     # True when the reference ends at a constant goal, so the response has overshoot, rise and settling times.
     set_point: ClassVar[bool] = False
+    rules: ClassVar[dict[str, Parameter]] = {"duration": Parameter(POSITIVE, "s")}
     home: np.ndarray
     duration: float = 3.0
+
+    def __post_init__(self) -> None:
+        """Checks and converts every parameter by its rule (per-joint values become arrays of shape (n,)).
+
+        Raises:
+            ValueError: naming the first bad parameter, its valid values and its value.
+        """
+        for key, rule in parameter_rules(type(self)).items():
+            count = None
+            if rule.size == "joints":
+                count = len(self.home)
+            elif rule.size == "coordinates":
+                task_space = getattr(self, "task_space", None)
+                if task_space is None:
+                    raise ValueError(f"task {self.name!r} needs a Cartesian task space")
+                count = task_space.dimension
+            setattr(self, key, rule.check(getattr(self, key), f"task parameter {key!r} of {self.name!r}", count))
 
     @property
     def start(self) -> np.ndarray:
@@ -105,14 +165,12 @@ class _PointToPoint(Task):
         start: the start configuration, shape (n,) (None: home), e.g. the PUMA's qr for a qr -> qn move.
     """
 
+    rules: ClassVar[dict[str, Parameter]] = {
+        "offset": Parameter(FINITE, "joint units", "joints"),
+        "start_configuration": Parameter(FINITE, "joint units", "joints", optional=True),
+    }
     offset: Any = 0.2
     start_configuration: Any = None
-
-    def __post_init__(self) -> None:
-        n = len(self.home)
-        self.offset = _per_joint(self.offset, n, "offset")
-        if self.start_configuration is not None:
-            self.start_configuration = _per_joint(self.start_configuration, n, "start_configuration")
 
     @property
     def start(self) -> np.ndarray:
@@ -133,7 +191,6 @@ class SetPointStep(_PointToPoint):
     description: ClassVar[str] = "set-point step to home + offset at t = 0"
     set_point: ClassVar[bool] = True
 
-
     def reference(self, t: np.ndarray) -> Reference:
         """Returns the constant goal home + offset with zero velocity and acceleration."""
         shape = (len(t), len(self.home))
@@ -147,15 +204,14 @@ class QuinticPointToPoint(_PointToPoint):
     name: ClassVar[str] = "quintic"
     description: ClassVar[str] = "rest-to-rest quintic polynomial from start to home + offset, then hold"
     set_point: ClassVar[bool] = True
+    rules: ClassVar[dict[str, Parameter]] = {
+        "move_time": Parameter(POSITIVE, "s"),
+        "hold_time": Parameter(NON_NEGATIVE, "s"),
+        "duration": Parameter(POSITIVE, "s", optional=True),
+    }
     move_time: float = 2.0
     hold_time: float = 1.0
     duration: float | None = None  # None: move_time + hold_time
-
-    def __post_init__(self) -> None:
-        """Broadcasts offset and start_configuration per joint, then checks that move_time is positive."""
-        super().__post_init__()
-        if self.move_time <= 0:
-            raise ValueError(f"task parameter 'move_time' must be > 0 s, got {self.move_time}")
 
     @property
     def default_duration(self) -> float:
@@ -181,17 +237,15 @@ class JointSinusoid(Task):
 
     name: ClassVar[str] = "sinusoid"
     description: ClassVar[str] = "sinusoid per joint around home (distinct frequencies, smooth start)"
+    rules: ClassVar[dict[str, Parameter]] = {
+        "amplitude": Parameter(FINITE, "joint units", "joints"),
+        "frequency": Parameter(NON_NEGATIVE, "Hz", "joints"),
+        "ramp_time": Parameter(NON_NEGATIVE, "s"),
+    }
     amplitude: Any = 0.3
     frequency: Any = 0.5
     ramp_time: float = 0.5
     duration: float = 5.0
-
-    def __post_init__(self) -> None:
-        """Broadcasts amplitude and frequency to one value per joint."""
-        n = len(self.home)
-        self.amplitude = _per_joint(self.amplitude, n, "amplitude")
-        self.frequency = _per_joint(self.frequency, n, "frequency")
-
 
     def reference(self, t: np.ndarray) -> Reference:
         """Returns the sinusoid and its analytic derivatives."""
@@ -266,16 +320,30 @@ class CartesianCircle(CartesianPath):
 
     name: ClassVar[str] = "circle"
     description: ClassVar[str] = "task-space circle through the home pose (inverse kinematics)"
+    rules: ClassVar[dict[str, Parameter]] = {
+        "radius": Parameter(POSITIVE, "task units"),
+        "period": Parameter(POSITIVE, "s"),
+        "plane": Parameter(NON_NEGATIVE, "task coordinate indices", 2),
+        "ramp_time": Parameter(NON_NEGATIVE, "s"),
+    }
     radius: float = 0.05
     period: float = 2.0
     plane: Any = (0, 1)
     ramp_time: float = 0.5
     duration: float = 4.0
 
+    def __post_init__(self) -> None:
+        """Checks the parameters by their rules, then that the plane names two distinct task coordinates."""
+        super().__post_init__()
+        m = self.task_space.dimension
+        if self.plane[0] == self.plane[1] or max(self.plane) >= m:
+            raise ValueError(f"task parameter 'plane' of 'circle' must be two distinct task coordinate indices in "
+                             f"[0, {m - 1}] ({', '.join(self.task_space.coordinates)}), got {list(self.plane)}")
+
 
     def path(self, t: np.ndarray) -> np.ndarray:
         """Returns the circle: centre one radius behind home along the first plane axis."""
-        i, j = (int(axis) for axis in self.plane)
+        i, j = self.plane
         phi, _, _ = ramped_phase(t, 2 * np.pi / self.period, self.ramp_time)
         x = np.tile(self.home_pose, (len(t), 1))
         x[:, i] += self.radius * (np.cos(phi) - 1.0)
@@ -289,17 +357,20 @@ class CartesianLine(CartesianPath):
 
     name: ClassVar[str] = "line"
     description: ClassVar[str] = "task-space straight line from home and back (inverse kinematics)"
+    rules: ClassVar[dict[str, Parameter]] = {
+        "displacement": Parameter(FINITE, "task units", "coordinates"),
+        "period": Parameter(POSITIVE, "s"),
+        "ramp_time": Parameter(NON_NEGATIVE, "s"),
+    }
     displacement: Any = 0.1
     period: float = 2.0
     ramp_time: float = 0.5
     duration: float = 4.0
 
-
     def path(self, t: np.ndarray) -> np.ndarray:
         """Returns home + displacement (1 - cos phi) / 2 with the smoothly ramped phase phi."""
-        displacement = _per_joint(self.displacement, self.task_space.dimension, "displacement")
         phi, _, _ = ramped_phase(t, 2 * np.pi / self.period, self.ramp_time)
-        return self.home_pose + 0.5 * (1.0 - np.cos(phi))[:, None] * displacement
+        return self.home_pose + 0.5 * (1.0 - np.cos(phi))[:, None] * self.displacement
 
 
 @dataclass
@@ -312,12 +383,12 @@ class CartesianSetPoint(CartesianPath):
     name: ClassVar[str] = "pose_step"
     description: ClassVar[str] = "task-space set point: home pose + offset from t = 0 (inverse kinematics)"
     set_point: ClassVar[bool] = True
+    rules: ClassVar[dict[str, Parameter]] = {"offset": Parameter(FINITE, "task units", "coordinates")}
     offset: Any = 0.02
 
     def path(self, t: np.ndarray) -> np.ndarray:
         """Returns the constant goal pose."""
-        offset = _per_joint(self.offset, self.task_space.dimension, "offset")
-        return np.tile(self.home_pose + offset, (len(t), 1))
+        return np.tile(self.home_pose + self.offset, (len(t), 1))
 
 
 TASKS: dict[str, type[Task]] = {
@@ -348,13 +419,14 @@ def make_task(
         params: the user's overrides.
 
     Raises:
-        ValueError: for an unknown task or parameter (the message lists the valid ones), or a Cartesian
-            task on a robot without a task space.
+        ValueError: for an unknown task or parameter (the message lists the valid ones), a parameter of the
+            wrong type or out of its range (the message names it and its valid values), or a Cartesian task
+            on a robot without a task space.
     """
-    if name not in TASKS:
+    if not isinstance(name, str) or name not in TASKS:
         raise ValueError(f"unknown task {name!r}; valid tasks: {', '.join(sorted(TASKS))}")
     cls = TASKS[name]
-    merged = {**(defaults or {}), **(params or {})}
+    merged = {**checks.table(defaults or {}, "task defaults"), **checks.table(params or {}, "task parameters")}
     valid = task_parameters(cls)
     unknown = sorted(set(merged) - set(valid))
     if unknown:

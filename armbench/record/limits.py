@@ -36,7 +36,9 @@ class Limits:
             ``<size memory>`` arena) plus 8 bytes per ``nuserdata``.
         max_model_elements: each element count of a model (``nbody``, ``njnt``, ``ngeom``, ``nmeshvert``,
             ``ntexdata``, ...), which also bounds what MuJoCo allocates per element.
-        max_steps: control steps of an episode that ``replay --verify`` re-simulates.
+        max_steps: control steps of an episode that ``replay --verify`` re-simulates, and video frames; the
+            default and the variable ``ARMBENCH_LIMIT_MAX_STEPS`` are those of the episode length limit of
+            every run (``armbench.envs.arguments``), so a log armbench could write can be verified.
         compile_memory_bytes: address space of the process that compiles an attached XML model.
         compile_seconds: wall time that process may take.
     """
@@ -48,7 +50,7 @@ class Limits:
     max_model_bytes: int = 256 * _MiB
     max_data_bytes: int = 1 * _GiB
     max_model_elements: int = 10_000_000
-    max_steps: int = 5_000_000
+    max_steps: int = 1_000_000
     compile_memory_bytes: int = 4 * _GiB
     compile_seconds: int = 120
 
