@@ -355,16 +355,21 @@ def _command_capability(args: argparse.Namespace) -> int:
     force = "unbounded" if result["force"] is None else f"{result['force']:.4f} N"
     print(f"{label}: {force} along {args.direction:g} deg, mode {result['mode']}, "
           f"pose {result['pose']}, {result['seconds'] * 1e3:.1f} ms ({result['evaluations']} postures)")  # fmt: skip
-    print("  torques: " + ", ".join(f"{k} {v:.4f}" for k, v in result["joint_torques"].items()))
+    print("  torques: " + ", ".join(f"{k} {_format(v, '.4f')}" for k, v in result["joint_torques"].items()))
     print(f"  saturated: {', '.join(result['saturated']) or 'none'}")
     if result["redundancy"]:
-        print("  redundancy: " + ", ".join(f"{k} {v:.6g}" for k, v in result["redundancy"].items()))
+        print("  redundancy: " + ", ".join(f"{k} {_format(v, '.6g')}" for k, v in result["redundancy"].items()))
     if result["verified_force"] is not None:
         print(f"  MuJoCo (held tool): {result['verified_force']:.4f} N, relative error "
               f"{result['verification_error']:.1e}")  # fmt: skip
     if "plot" in result:
         print(f"polygon written to {result['plot']}")
     return 0
+
+
+def _format(value: float | None, spec: str) -> str:
+    """Returns a number formatted by spec, or "n/a" for None (a value without a finite optimum: unbounded)."""
+    return "n/a" if value is None else format(value, spec)
 
 
 def _command_statistics(args: argparse.Namespace) -> int:

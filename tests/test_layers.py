@@ -12,7 +12,7 @@ FORBIDDEN = {
     "dynamics": {"envs", "controllers", "analysis", "benchmarks", "record", "cli"},
     "envs": {"controllers", "analysis", "benchmarks", "record", "cli"},
     "controllers": {"envs", "analysis", "benchmarks", "record", "cli"},
-    "record": {"dynamics", "envs", "controllers", "analysis", "benchmarks", "cli"},
+    "record": {"dynamics", "envs", "controllers", "analysis", "benchmarks", "cli", "checks"},
     "analysis": {"benchmarks", "cli"},
     "benchmarks": {"analysis", "cli"},
 }
@@ -47,6 +47,11 @@ def test_a_layer_imports_no_layer_above_it(layer):
         if target in FORBIDDEN[layer]
     ]
     assert not violations, "\n".join(violations)
+
+
+def test_the_shared_input_checks_import_nothing_of_armbench():
+    """armbench/checks.py sits below every layer (each checks its inputs with it), so it imports no armbench module."""
+    assert imported_subpackages(PACKAGE / "checks.py") == []
 
 
 def test_the_checker_sees_a_forbidden_import(tmp_path):

@@ -34,14 +34,15 @@ def parse_box(text: str) -> tuple[tuple[float, float], tuple[float, float]]:
     """Returns ((x0, x1), (y0, y1)) from "x0:x1,y0:y1", m.
 
     Raises:
-        ValueError: for any other shape, quoting the text.
+        ValueError: for any other shape or a value that is not a finite number, quoting the text.
     """
     try:
         ranges = tuple(tuple(float(v) for v in part.split(":")) for part in text.split(","))
     except ValueError:
         ranges = ()
-    if len(ranges) != 2 or any(len(r) != 2 for r in ranges):
-        raise ValueError(f"--box {text!r} must look like x0:x1,y0:y1 (m), e.g. 0.2:0.3,0.094:0.194")
+    finite = all(math.isfinite(v) for r in ranges for v in r)
+    if len(ranges) != 2 or any(len(r) != 2 for r in ranges) or not finite:
+        raise ValueError(f"--box {text!r} must look like x0:x1,y0:y1 (m, finite), e.g. 0.2:0.3,0.094:0.194")
     return ranges
 
 

@@ -253,7 +253,7 @@ def parse_suite(raw: Mapping[str, Any], default_name: str = "suite") -> Suite:
     scenario_robots = _scenario_robots(
         checks.table(raw.get("scenario_robots", {}), "suite key 'scenario_robots'"), robots, scenarios
     )
-    task_params = _task_params(raw.get("task_params", {}), robots, tasks)
+    task_params = _task_params(raw.get("task_params", {}), robots)
     check_episode_length(duration, robots, scenarios)
     _check_gains(controllers, robots)
     return Suite(
@@ -286,8 +286,8 @@ def check_episode_length(duration: float | None, robots: tuple[str, ...], scenar
             episode_steps(duration, get_scenario(scenario).control_period or get_robot(robot).control_period)
 
 
-def _task_params(raw: Any, robots: tuple[str, ...], tasks: tuple[str, ...] | None) -> dict[str, dict[str, Any]]:
-    """Returns the ``task_params`` table, each task's parameters checked by its rules on every robot that runs it."""
+def _task_params(raw: Any, robots: tuple[str, ...]) -> dict[str, dict[str, Any]]:
+    """Returns the ``task_params`` table, each task's parameters checked by its rules on every robot of the suite."""
     table = {}
     for task, params in checks.table(raw, "suite key 'task_params'").items():
         if task not in TASKS:
@@ -295,7 +295,7 @@ def _task_params(raw: Any, robots: tuple[str, ...], tasks: tuple[str, ...] | Non
         table[task] = dict(checks.table(params, f"task_params.{task}"))
         for robot in robots:
             spec = get_robot(robot)
-            if task not in supported_tasks(robot) or (tasks is not None and task not in tasks):
+            if task not in supported_tasks(robot):
                 continue
             try:  # the rules need only the number of joints and the task space, not the home configuration
                 make_task(task, np.zeros(len(spec.joints)), spec.task_space, spec.task_defaults.get(task), table[task])

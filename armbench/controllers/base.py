@@ -88,6 +88,8 @@ def get_controller_class(name: str) -> type:
     Raises:
         ValueError: for an unknown name; the message lists the valid ones.
     """
+    if not isinstance(name, str):
+        raise ValueError(f"unknown controller {name!r}; valid controllers: {', '.join(controller_names())}")
     if name not in _REGISTRY:
         _load_entry_points()
     if name not in _REGISTRY:
@@ -174,10 +176,13 @@ def make_controller(
         gains: overrides, e.g. ``{"kp": 100.0}`` or ``{"kd": [5.0, 1.0]}``.
         model: the controller's model of the robot; default: the env's exact model (``env.robot_model()``).
         period: the control period, s; default: the env's.
+
+    Raises:
+        ValueError: for an unknown law, a bad gain (``resolve_gains``) or a period that is not a finite time > 0.
     """
     env = getattr(robot, "unwrapped", robot)
     cls = get_controller_class(name)
-    period = period if period is not None else env.control_period
+    period = checks.number(period, "period", checks.POSITIVE, "s") if period is not None else env.control_period
     model = model if model is not None else env.robot_model()
     defaults = dict(designed_gains(cls, env, model, period))
     defaults.update(env.robot.default_gains.get(name, {}))

@@ -18,6 +18,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import mujoco
+import numpy as np
 
 from armbench import checks
 from armbench.envs.robot_spec import RobotSpec
@@ -25,6 +26,9 @@ from armbench.envs.scenarios import Scenario
 
 DEFAULT_MAX_STEPS = 1_000_000
 MAX_STEPS_VARIABLE = "ARMBENCH_LIMIT_MAX_STEPS"
+# The most physics steps per control period: 10 s sampling (the sampling scenario's bound) at a 0.1 ms timestep.
+# A timestep so short that one control period takes millions of steps would look like a hang.
+MAX_FRAME_SKIP = 100_000
 # The largest render size, pixels: an 8K frame; the offscreen buffer of a larger one takes hundreds of MB.
 MAX_RENDER_SIZE = 8192
 
@@ -69,6 +73,19 @@ def episode_steps(duration: float, control_period: float, max_steps: int | None 
             f"{MAX_STEPS_VARIABLE}"
         )
     return int(round(ratio))
+
+
+def check_reference(reference: tuple[np.ndarray, ...], times: np.ndarray, task: str) -> None:
+    """Checks that a sampled reference is finite: parameters each in range can still combine into an overflow.
+
+    Raises:
+        ValueError: naming the task and the first instant whose q_ref, qd_ref or qdd_ref is not finite.
+    """
+    for name, values in zip(("q_ref", "qd_ref", "qdd_ref"), reference, strict=True):
+        bad = ~np.isfinite(values).all(axis=1)
+        if bad.any():
+            raise ValueError(f"task {task!r}: its parameters give a non-finite {name} at t = {times[bad.argmax()]:g} s "
+                             "(an overflow: choose less extreme values)")
 
 
 def check_arguments(

@@ -14,7 +14,7 @@ from gymnasium import spaces
 from gymnasium.envs.mujoco import MujocoEnv
 
 from armbench.dynamics import DynamicsModel, LoopClosures, close_loops, robot_model_for
-from armbench.envs.arguments import check_arguments, episode_steps
+from armbench.envs.arguments import MAX_FRAME_SKIP, check_arguments, check_reference, episode_steps
 from armbench.envs.plant import build_plant_spec
 from armbench.envs.robot_spec import RobotSpec
 from armbench.envs.robots import get_robot
@@ -35,10 +35,13 @@ def frame_skip_for(control_period: float, timestep: float) -> int:
     """Returns the number of physics steps per control period.
 
     Raises:
-        ValueError: when the control period is shorter than the timestep or not an integer multiple of it
-            (the message quotes both).
+        ValueError: when the control period is shorter than the timestep, not an integer multiple of it, or
+            more than ``MAX_FRAME_SKIP`` of them (the message quotes both).
     """
     ratio = control_period / timestep
+    if not math.isfinite(ratio) or ratio > MAX_FRAME_SKIP + 0.5:
+        raise ValueError(f"control_period ({control_period} s) is {ratio:.3g} physics timesteps ({timestep} s), more "
+                         f"than {MAX_FRAME_SKIP:,}; use a longer timestep or a shorter control period")  # fmt: skip
     frame_skip = int(round(ratio))
     if frame_skip < 1 or abs(ratio - frame_skip) > 1e-9 * max(1.0, ratio):
         raise ValueError(
@@ -206,7 +209,9 @@ class ArmEnv(MujocoEnv):
         self.duration = float(duration if duration is not None else self.task.default_duration)
         self.n_steps = episode_steps(self.duration, self.control_period, max_steps)  # before anything per step
         self.times = self.control_period * np.arange(self.n_steps + 1)
-        self.reference: Reference = self.task.reference(self.times)
+        with np.errstate(all="ignore"):  # parameters in range can still overflow (a 1e-300 s move): refused below
+            self.reference: Reference = self.task.reference(self.times)
+        check_reference(self.reference, self.times, task)
         box = spaces.Box(-np.inf, np.inf, shape=(self.n_joints,), dtype=np.float64)
         self.observation_space = spaces.Dict({key: box for key in ("q", "qd", "q_ref", "qd_ref", "qdd_ref")})
         self._step_index = 0

@@ -19,6 +19,6 @@ def get_robot(name: str) -> RobotSpec:
     Raises:
         ValueError: for an unknown name; the message lists the valid ones.
     """
-    if name not in ROBOTS:
+    if not isinstance(name, str) or name not in ROBOTS:
         raise ValueError(f"unknown robot {name!r}; valid robots: {', '.join(ROBOTS)}")
     return ROBOTS[name]
