@@ -66,6 +66,9 @@ def _seed_type(text: str) -> int:
 
 _POSITIVE_TIME = _number_type(checks.POSITIVE, "s")
 _POSITIVE_COUNT = _number_type(checks.Range(1), integer=True)
+# Episodes are CPU-bound: workers beyond the cores only cost memory (~100 MB each), so a typo is refused.
+MAX_JOBS = 4 * (os.cpu_count() or 1)
+_JOBS = _number_type(checks.Range(1, MAX_JOBS), integer=True)
 
 
 def _output_file(flag: str, path: str | None, suffixes: tuple[str, ...] | None = None) -> None:
@@ -437,7 +440,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = commands.add_parser("bench", help="run a benchmark suite and write its report")
     bench.add_argument("--suite", default="default", help="a shipped suite name or a TOML file")
-    bench.add_argument("--jobs", "-j", type=_POSITIVE_COUNT, default=os.cpu_count() or 1, help="worker processes")
+    bench.add_argument("--jobs", "-j", type=_JOBS, default=os.cpu_count() or 1,
+                       help=f"worker processes, 1 to {MAX_JOBS} (4 per core; default: one per core)")
     bench.add_argument("--output", default="results", help="results directory (default: results/)")
     bench.add_argument("--logs", help="also write one MCAP log per episode into this directory")
     bench.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -456,7 +460,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--threshold", type=_number_type(), help="success: metric <= threshold (default per metric)")
     sweep.add_argument("--duration", type=_POSITIVE_TIME, help="episode length, s (default: the task's)")
     sweep.add_argument("--set", help="a shipped sweep set (robustness) or a TOML file: robustness scores")
-    sweep.add_argument("--jobs", "-j", type=_POSITIVE_COUNT, default=os.cpu_count() or 1, help="worker processes")
+    sweep.add_argument("--jobs", "-j", type=_JOBS, default=os.cpu_count() or 1,
+                       help=f"worker processes, 1 to {MAX_JOBS} (4 per core; default: one per core)")
     sweep.add_argument("--output", default="results", help="results directory (default: results/)")
     sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
     sweep.set_defaults(handler=_command_sweep)

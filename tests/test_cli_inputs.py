@@ -22,7 +22,7 @@ from armbench.envs.robots import ROBOTS
 from armbench.envs.tasks import TASKS, task_parameters
 from armbench.record import Limits, read_log
 
-FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+FUZZ = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 def run_cli(capsys, *args):
@@ -99,9 +99,10 @@ RUN = ["run", "planar_2r", "-c", "pd", "--duration", "0.01"]
         # --duration 1e5 preallocated gigabytes before the first step.
         (["run", "planar_2r", "-c", "pd", "--duration", "1e5"], "100,000,000 control steps, over the limit max_steps "
                                                                 "= 1,000,000"),
-        (["bench", "--jobs", "0"], "argument --jobs/-j: must be an integer >= 1, got 0"),
+        (["bench", "--jobs", "0"], "argument --jobs/-j: must be an integer in [1, "),
+        (["bench", "--jobs", "100000"], "argument --jobs/-j: must be an integer in [1, "),  # 100,000 processes
         (["sweep", "planar_2r", "-c", "pd", "-t", "step", "--vary", "delay.periods", "--levels", "0:1:2", "--jobs",
-          "-1"], "argument --jobs/-j: must be an integer >= 1"),
+          "-1"], "argument --jobs/-j: must be an integer in [1, "),
         (["sweep", "planar_2r", "-c", "pd", "-t", "step", "--vary", "delay.periods", "--levels", "0:1:1000000000"],
          "the count must be in [1, 1000]"),
         (["sweep", "--seeds", "0"], "argument --seeds: must be an integer in [1, 1000]"),
@@ -231,9 +232,11 @@ def test_help_exits_with_status_0(capsys):
 
 # -- property tests: random argument lists -------------------------------------------------------------
 
+SPECIAL_TEXTS = st.sampled_from(["0", "-0", "-1", "nan", "-nan", "inf", "-inf", "1e308", "1e-308", "1e400", "x", "",
+                                  str(2**63), "-1e-3"])  # fmt: skip
 NUMBER_TEXTS = st.one_of(
-    st.sampled_from(["0", "-0", "-1", "1", "nan", "-nan", "inf", "-inf", "1e308", "1e-308", "1e400", "x", "",
-                     "1,2", "0x10", " 3", "1_0", "True", "None", "[1]", str(2**63), str(2**64)]),
+    SPECIAL_TEXTS,
+    st.sampled_from(["1", "1,2", "0x10", " 3", "1_0", "True", "None", "[1]", str(2**64)]),
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
     st.integers(min_value=-(2**70), max_value=2**70).map(str),
 )
@@ -295,17 +298,20 @@ def run_arguments(draw):
         "--task-param": f"{draw(st.sampled_from(params))}={draw(values)}",
     }
     junk = {
-        "robot": WORDS, "controller": WORDS, "task": WORDS, "duration": SHORT_DURATIONS, "--seed": NUMBER_TEXTS,
-        "--timestep": NUMBER_TEXTS, "--control-period": NUMBER_TEXTS, "--initial-noise": NUMBER_TEXTS, "-s": st.one_of(
+        "robot": WORDS, "controller": WORDS, "task": WORDS, "duration": st.one_of(SPECIAL_TEXTS, SHORT_DURATIONS),
+        "--seed": NUMBER_TEXTS, "--timestep": st.one_of(SPECIAL_TEXTS, NUMBER_TEXTS),
+        "--control-period": st.one_of(SPECIAL_TEXTS, NUMBER_TEXTS), "--initial-noise": NUMBER_TEXTS, "-s": st.one_of(
             WORDS, st.sampled_from(["model_error(size=nan)", "sampling(period=0)", "torque_noise(std=-1)",
                                     "delay(periods=1e9)", "payload+payload", "disturbance(start=inf)"])),
         "--gain": _pairs(gains), "--task-param": _pairs(params),
     }  # fmt: skip
-    for field in draw(st.lists(st.sampled_from(sorted(junk)), max_size=2, unique=True)):
+    broken = draw(st.lists(st.sampled_from(sorted(junk)), max_size=2, unique=True))
+    for field in broken:
         fields[field] = draw(junk[field])
     args = ["run", fields["robot"], "-c", fields["controller"], "-t", fields["task"], "--duration", fields["duration"]]
-    for flag in draw(st.lists(st.sampled_from([key for key in fields if key.startswith("-")]), max_size=4)):
-        args += [flag, fields[flag]]
+    flags = [key for key in fields if key.startswith("-")]
+    for flag in [*[key for key in broken if key.startswith("-")], *draw(st.lists(st.sampled_from(flags), max_size=3))]:
+        args += [flag, fields[flag]]  # a broken option is always given
     return args
 
 
