@@ -137,6 +137,14 @@ class ViewerSession:
 
     def frame(self, now: float) -> None:
         """Steps the loop up to real time ``now`` (s, monotonic), draws the ghost and syncs the viewer."""
+        # The viewer's thread renders model, data and the user scene: they change only under its lock (sync
+        # takes the lock itself, so it comes after). Stepping without it crashed the window now and then.
+        with self.handle.lock():
+            self._advance(now)
+        self.handle.sync()
+
+    def _advance(self, now: float) -> None:
+        """Steps the loop up to real time ``now`` and draws the ghost (the caller holds the viewer's lock)."""
         env, loop = self.env, self.loop
         if self._restart_requested or float(env.data.time) < self._last_time:  # time going back: Reset button
             self._restart_requested = False
@@ -160,7 +168,6 @@ class ViewerSession:
                         f"{error:.3g}; Backspace restarts, closing the window quits")  # fmt: skip
         self.ghost.draw(self.handle.user_scn, loop.obs["q_ref"])
         self._last_time = float(env.data.time)  # before sync: the viewer's Reset acts inside it
-        self.handle.sync()
 
     def close(self) -> None:
         """Closes the env."""

@@ -4,6 +4,7 @@ The window test runs the real command on a virtual X display (Debian's `xvfb`), 
 the framebuffer Xvfb keeps in a file (`-fbdir`, XWD format) and presses keys with `xdotool`.
 """
 
+import contextlib
 import os
 import queue
 import shutil
@@ -30,6 +31,9 @@ class _FakeHandle:
         self.user_scn = mujoco.MjvScene(model, 2000)
         self.syncs = 0
         self.reset_data = None  # an MjData the viewer's Reset button zeroes at the next sync
+
+    def lock(self):
+        return contextlib.nullcontext()
 
     def sync(self):
         self.syncs += 1
