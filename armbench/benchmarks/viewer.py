@@ -17,6 +17,7 @@ policy on a ``dm_control`` Physics, which would have put a second episode loop b
 from __future__ import annotations
 
 import os
+import threading
 import time
 import warnings
 from collections.abc import Callable
@@ -31,6 +32,7 @@ from armbench.controllers import make_controller
 from armbench.dynamics import LoopClosureError, close_loops
 
 FRAME_PERIOD = 1 / 60  # s of wall time between two drawn frames
+_WINDOW_CLOSE_TIMEOUT = 10.0  # s to wait for the viewer window's thread to finish after it closed
 KEY_SPACE, KEY_BACKSPACE = 32, 259  # GLFW key codes, as the viewer's key_callback receives them
 GHOST_RGBA = (0.2, 0.85, 0.3, 0.35)  # the reference: translucent green
 
@@ -191,6 +193,7 @@ def view(config: RunConfig, launch: Callable[..., Any] | None = None, report: Ca
 
         launch = mujoco.viewer.launch_passive
     session = ViewerSession(config, report)
+    threads_before = set(threading.enumerate())
     handle = launch(session.env.model, session.env.data, key_callback=session.key, show_left_ui=True,
                     show_right_ui=False)  # fmt: skip
     with handle.lock():
@@ -203,5 +206,9 @@ def view(config: RunConfig, launch: Callable[..., Any] | None = None, report: Ca
             time.sleep(max(0.0, FRAME_PERIOD - (time.monotonic() - start)))
     finally:
         handle.close()
+        # The window's (daemon) thread destroys the GL context after is_running() turns False; exiting while
+        # it does races glfw.terminate at interpreter exit and crashed now and then (SIGSEGV). Wait for it.
+        for thread in set(threading.enumerate()) - threads_before:
+            thread.join(timeout=_WINDOW_CLOSE_TIMEOUT)
         session.close()
     return session.episodes

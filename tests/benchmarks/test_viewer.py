@@ -181,7 +181,7 @@ def test_view_draws_the_robot_and_its_ghost_under_xvfb_and_answers_space_backspa
     try:
         with os.fdopen(read_end) as pipe:
             display = f":{pipe.readline().strip()}"  # Xvfb writes its display number once it is ready
-        env = {**os.environ, "DISPLAY": display}
+        env = {**os.environ, "DISPLAY": display, "PYTHONFAULTHANDLER": "1"}  # a crash prints its stacks
         viewer = subprocess.Popen(
             [sys.executable, "-m", "armbench.cli", "view", "planar_2r", "-c", "pd", "-t", "sinusoid",
              "--duration", "60"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
@@ -211,7 +211,10 @@ def test_view_draws_the_robot_and_its_ghost_under_xvfb_and_answers_space_backspa
         press("BackSpace")
         _wait_for(lambda: line_with("episode 2:"), "the restart")
         press("ctrl+q")
-        assert viewer.wait(timeout=TIMEOUT) == 0, "".join(seen)
+        status = viewer.wait(timeout=TIMEOUT)
+        time.sleep(0.2)  # the reader thread takes the last lines
+        line_with("")
+        assert status == 0, "".join(seen)
     finally:
         if viewer is not None and viewer.poll() is None:
             viewer.kill()
