@@ -23,9 +23,12 @@ import signal  # noqa: E402
 import sys  # noqa: E402
 from collections.abc import Callable  # noqa: E402
 from pathlib import Path  # noqa: E402
-from typing import Any, NoReturn  # noqa: E402
+from typing import TYPE_CHECKING, Any, NoReturn  # noqa: E402
 
 from armbench import checks  # noqa: E402
+
+if TYPE_CHECKING:  # the commands import the library lazily, so `armbench --help` starts fast
+    from armbench.benchmarks.episode import RunConfig
 
 # File types matplotlib writes (``--plot``): the suffix picks the format, so the file is the path given.
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff", ".webp")
@@ -198,25 +201,24 @@ def _command_gains(args: argparse.Namespace) -> int:
     return 0
 
 
+def _episode_config(args: argparse.Namespace, **settings: Any) -> RunConfig:
+    """Returns the RunConfig of the episode options ``_add_episode_arguments`` adds, with further settings."""
+    from armbench.benchmarks.episode import RunConfig
+
+    return RunConfig(robot=args.robot, controller=args.controller, task=args.task, scenario=args.scenario,
+                     seed=args.seed, gains=_key_values(args.gain, "--gain"),
+                     task_params=_key_values(args.task_param, "--task-param"), duration=args.duration,
+                     **settings)  # fmt: skip
+
+
 def _command_run(args: argparse.Namespace) -> int:
     """Runs one episode, optionally logging it, and prints its metrics."""
-    from armbench.benchmarks.episode import RunConfig, run_episode
+    from armbench.benchmarks.episode import run_episode
     from armbench.benchmarks.metrics import format_metrics
 
     _output_file("--output", args.output)
-    config = RunConfig(
-        robot=args.robot,
-        controller=args.controller,
-        task=args.task,
-        scenario=args.scenario,
-        seed=args.seed,
-        gains=_key_values(args.gain, "--gain"),
-        task_params=_key_values(args.task_param, "--task-param"),
-        duration=args.duration,
-        timestep=args.timestep,
-        control_period=args.control_period,
-        initial_noise=args.initial_noise,
-    )
+    config = _episode_config(args, timestep=args.timestep, control_period=args.control_period,
+                             initial_noise=args.initial_noise)  # fmt: skip
     sinks = [_live_stream(args.port, args.realtime)] if args.live else []
     result = run_episode(config, log_path=args.output, sinks=sinks)
     if args.json:
@@ -247,13 +249,9 @@ def _live_stream(port: int, realtime: bool):
 
 def _command_view(args: argparse.Namespace) -> int:
     """Opens MuJoCo's viewer with the controller driving the robot and the reference drawn as a ghost."""
-    from armbench.benchmarks.episode import RunConfig
     from armbench.benchmarks.viewer import view
 
-    config = RunConfig(robot=args.robot, controller=args.controller, task=args.task, scenario=args.scenario,
-                       seed=args.seed, gains=_key_values(args.gain, "--gain"),
-                       task_params=_key_values(args.task_param, "--task-param"), duration=args.duration)  # fmt: skip
-    view(config, report=lambda line: print(line, flush=True))
+    view(_episode_config(args), report=lambda line: print(line, flush=True))
     return 0
 
 
@@ -447,6 +445,20 @@ def _command_statistics(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_episode_arguments(parser: argparse.ArgumentParser) -> None:
+    """Adds the options that name one episode (run and view): robot, law, task, scenario, overrides, seed."""
+    parser.add_argument("robot", help="robot name (armbench list)")
+    parser.add_argument("-c", "--controller", required=True, help="controller name")
+    parser.add_argument("-t", "--task", default="step", help="task name (default: step)")
+    parser.add_argument("-s", "--scenario", default="nominal", help="plant scenario (default: nominal)")
+    parser.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a gain; a comma list gives one value per joint (repeatable)")  # fmt: skip
+    parser.add_argument("--task-param", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a task parameter (repeatable)")  # fmt: skip
+    parser.add_argument("--duration", type=_POSITIVE_TIME, help="episode length, s (default: the task's)")
+    parser.add_argument("--seed", type=_seed_type, default=0, help="an integer in [0, 2^63) (default: 0)")
+
+
 def _add_executor_arguments(parser: argparse.ArgumentParser) -> None:
     """Adds --executor and --address (where a suite's episodes run) to a command's parser."""
     parser.add_argument("--executor", choices=["process", "ray"], default="process",
@@ -470,17 +482,8 @@ def build_parser() -> argparse.ArgumentParser:
     gains.set_defaults(handler=_command_gains)
 
     run = commands.add_parser("run", help="run one episode")
-    run.add_argument("robot", help="robot name (armbench list)")
-    run.add_argument("-c", "--controller", required=True, help="controller name")
-    run.add_argument("-t", "--task", default="step", help="task name (default: step)")
-    run.add_argument("-s", "--scenario", default="nominal", help="plant scenario (default: nominal)")
+    _add_episode_arguments(run)
     run.add_argument("-o", "--output", help="write the MCAP log here")
-    run.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
-                     help="override a gain; a comma list gives one value per joint (repeatable)")  # fmt: skip
-    run.add_argument("--task-param", action="append", default=[], metavar="NAME=VALUE",
-                     help="override a task parameter (repeatable)")  # fmt: skip
-    run.add_argument("--duration", type=_POSITIVE_TIME, help="episode length, s (default: the task's)")
-    run.add_argument("--seed", type=_seed_type, default=0, help="an integer in [0, 2^63) (default: 0)")
     run.add_argument("--timestep", type=_POSITIVE_TIME, help="physics timestep, s (default: the model's)")
     run.add_argument("--control-period", type=_POSITIVE_TIME, help="control period, s (default: the robot's)")
     run.add_argument("--initial-noise", type=_number_type(checks.NON_NEGATIVE), default=0.0,
@@ -494,16 +497,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(handler=_command_run)
 
     viewer = commands.add_parser("view", help="watch a controller drive a robot in MuJoCo's interactive viewer")
-    viewer.add_argument("robot", help="robot name (armbench list)")
-    viewer.add_argument("-c", "--controller", required=True, help="controller name")
-    viewer.add_argument("-t", "--task", default="step", help="task name (default: step)")
-    viewer.add_argument("-s", "--scenario", default="nominal", help="plant scenario (default: nominal)")
-    viewer.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
-                        help="override a gain; a comma list gives one value per joint (repeatable)")  # fmt: skip
-    viewer.add_argument("--task-param", action="append", default=[], metavar="NAME=VALUE",
-                        help="override a task parameter (repeatable)")  # fmt: skip
-    viewer.add_argument("--duration", type=_POSITIVE_TIME, help="episode length, s (default: the task's)")
-    viewer.add_argument("--seed", type=_seed_type, default=0, help="an integer in [0, 2^63) (default: 0)")
+    _add_episode_arguments(viewer)
     viewer.set_defaults(handler=_command_view)
 
     bench = commands.add_parser("bench", help="run a benchmark suite and write its report")
