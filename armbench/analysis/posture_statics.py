@@ -124,13 +124,7 @@ class StaticsModel:
             qpos: the posture, shape (nq,), rad and m; for closed chains one that closes the loops.
         """
         model, data = self.model, self.data
-        data.qpos[:] = qpos
-        mujoco.mj_fwdPosition(model, data)
-        moment = np.zeros((model.nu, model.nv))
-        mujoco.mju_sparse2dense(
-            moment, data.actuator_moment, data.moment_rownnz, data.moment_rowadr, data.moment_colind
-        )
-        actuation = moment.T * model.actuator_gainprm[:, 0]
+        actuation = self._actuator_moments(qpos).T * model.actuator_gainprm[:, 0]
         translation, rotation = np.zeros((3, model.nv)), np.zeros((3, model.nv))
         mujoco.mj_jacSite(model, data, translation, rotation, self._site)
         world_axes = self._axes @ data.xmat[self._body].reshape(3, 3).T
@@ -146,6 +140,11 @@ class StaticsModel:
             qpos: the posture, shape (nq,).
             actuator_forces: u, shape (nu,), actuator units.
         """
+        moment = self._actuator_moments(qpos)
+        return moment.T @ (self.model.actuator_gainprm[:, 0] * np.asarray(actuator_forces, dtype=float))
+
+    def _actuator_moments(self, qpos: np.ndarray) -> np.ndarray:
+        """Sets the posture, runs MuJoCo's position stage and returns the actuators' moment arms, (nu, nv)."""
         model, data = self.model, self.data
         data.qpos[:] = qpos
         mujoco.mj_fwdPosition(model, data)
@@ -153,7 +152,7 @@ class StaticsModel:
         mujoco.mju_sparse2dense(
             moment, data.actuator_moment, data.moment_rownnz, data.moment_rowadr, data.moment_colind
         )
-        return moment.T @ (model.actuator_gainprm[:, 0] * np.asarray(actuator_forces, dtype=float))
+        return moment
 
     def _consistent_motions(self) -> np.ndarray:
         """Returns N, an orthonormal basis of the motions that keep the loops closed, shape (nv, m)."""
