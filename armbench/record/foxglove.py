@@ -30,11 +30,11 @@ MuJoCo's default (0.5, 0.5, 0.5, 1), which is the rule MuJoCo's renderer follows
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import mujoco
 import numpy as np
+import orjson
 
 WORLD_FRAME = "world"
 VISUAL_GROUPS = (0, 1, 2)
@@ -92,28 +92,16 @@ def frame_transforms(model: mujoco.MjModel, data: mujoco.MjData, t_ns: int) -> d
 
 
 class FrameTransformsEncoder:
-    """Encodes the ``/tf`` message of a model as JSON text, fast (one ``%`` format per call).
+    """Encodes the ``/tf`` message of a model as JSON, fast: the message of :func:`frame_transforms`.
 
-    The JSON skeleton (keys, frame names) is built once; each call only formats 7 floats per body
-    with ``repr`` (exact) and splices in the timestamp.
+    The poses are copied into one array by :meth:`load`; :meth:`encode` builds the message from it
+    and encodes it with orjson, which writes every float exactly (see :mod:`armbench.record.jsonenc`).
     """
 
-    _STAMP = "\x00"  # cannot occur in the skeleton: JSON escapes control characters
-
     def __init__(self, model: mujoco.MjModel):
-        """Builds the skeleton for model's bodies 1..nbody-1."""
-        names = body_frame_ids(model)[1:]
-        parts = []
-        for name in names:
-            child = json.dumps(name).replace("%", "%%")
-            parts.append(
-                '{"timestamp":' + self._STAMP + ',"parent_frame_id":"' + WORLD_FRAME + '",'
-                '"child_frame_id":' + child + ','
-                '"translation":{"x":%r,"y":%r,"z":%r},'
-                '"rotation":{"x":%r,"y":%r,"z":%r,"w":%r}}'
-            )
-        self._template = '{"transforms":[' + ",".join(parts) + "]}"
-        self._values = np.empty((len(names), 7))
+        """Keeps the frame names of model's bodies 1..nbody-1."""
+        self._names = body_frame_ids(model)[1:]
+        self._values = np.empty((len(self._names), 7))
 
     def load(self, xpos: np.ndarray, xquat: np.ndarray) -> bool:
         """Copies the body poses (all bodies, world included) in; returns True if all finite."""
@@ -123,11 +111,19 @@ class FrameTransformsEncoder:
         v[:, 6] = xquat[1:, 0]
         return bool(np.isfinite(v).all())
 
-    def encode(self, t_ns: int) -> str:
-        """Returns the JSON text of the poses last loaded, stamped t_ns."""
-        sec, nsec = divmod(t_ns, 1_000_000_000)
-        text = self._template % tuple(self._values.ravel().tolist())
-        return text.replace(self._STAMP, f'{{"sec":{sec},"nsec":{nsec}}}')
+    def encode(self, t_ns: int) -> bytes:
+        """Returns the UTF-8 JSON of the poses last loaded (which must be finite), stamped t_ns."""
+        stamp = timestamp(t_ns)
+        return orjson.dumps({"transforms": [
+            {
+                "timestamp": stamp,
+                "parent_frame_id": WORLD_FRAME,
+                "child_frame_id": name,
+                "translation": {"x": x, "y": y, "z": z},
+                "rotation": {"x": qx, "y": qy, "z": qz, "w": qw},
+            }
+            for name, (x, y, z, qx, qy, qz, qw) in zip(self._names, self._values.tolist(), strict=True)
+        ]})
 
 
 # --- /scene -------------------------------------------------------------------------------------

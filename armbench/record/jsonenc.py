@@ -20,8 +20,8 @@ Python's ``json`` and JavaScript's ``JSON.parse`` turn it into infinity, so a di
 the sign of its overflow. The NaN payload bits are not kept: every NaN reads back as the default
 quiet NaN.
 
-:class:`FlatEncoder` is the fast path for the per-step messages: a fixed set of scalar and
-vector fields, formatted with one ``%`` operation into the same text :func:`dumps` gives.
+:func:`encode_flat` is the fast path for the per-step messages (orjson, about 50 times faster than
+``repr`` on the development machine): the same values as :func:`dumps`, not always the same text.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ from pathlib import PurePath
 from typing import Any
 
 import numpy as np
+import orjson
 
 _NONFINITE_TOKENS = ("NaN", "Infinity")
 _ENCODER = json.JSONEncoder(separators=(",", ":"))
@@ -97,50 +98,25 @@ def _dumps_slow(obj: Any) -> str:
     return _dumps_slow(to_jsonable(obj))
 
 
-class _Token:
-    """An object whose repr is a fixed JSON token, for ``%r`` slots holding non-finite values."""
+def encode_flat(message: Mapping[str, Any]) -> bytes:
+    """Returns the UTF-8 JSON of a per-step message: the values :func:`dumps` gives, fast.
 
-    __slots__ = ("text",)
-
-    def __init__(self, text: str):
-        self.text = text
-
-    def __repr__(self) -> str:
-        return self.text
-
-
-_NULL, _POS_INF, _NEG_INF = _Token("null"), _Token("1e999"), _Token("-1e999")
-
-
-def _finite_or_token(x: float) -> float | _Token:
-    if math.isfinite(x):
-        return x
-    return _NULL if math.isnan(x) else (_POS_INF if x > 0 else _NEG_INF)
-
-
-class FlatEncoder:
-    """Encodes a flat object of fixed fields (scalars and fixed-length vectors of floats) fast.
-
-    The JSON skeleton is built once; :meth:`encode` takes the values of all fields in order,
-    flattened, and returns exactly the text ``dumps`` would give for the same dict.
+    orjson writes each float64 as the shortest text that parses back to it (as ``repr`` does; the text
+    can differ, e.g. ``0.00001`` for ``1e-05``), numpy arrays in bulk, and NaN and +-inf as ``null``.
+    Output holding ``null`` is therefore re-encoded by :func:`dumps`, which keeps the infinities; so is
+    anything orjson refuses (a non-contiguous array, a key that is not a string).
 
     Args:
-        fields: field name -> vector length, or None for a scalar, in message order.
+        message: str keys -> Python floats, numpy float64 scalars or 1-D float64 arrays. Other numpy
+            dtypes would be written in their own precision (float32 0.1 as ``0.1``), so convert first.
+
+    Raises:
+        TypeError: when message holds something that is not data (see :func:`to_jsonable`).
     """
-
-    def __init__(self, fields: Mapping[str, int | None]):
-        """Builds the JSON template, one ``%r`` slot per scalar and per vector element."""
-        parts = []
-        for name, length in fields.items():
-            key = _ENCODER.encode(str(name)).replace("%", "%%")
-            slots = "%r" if length is None else "[" + ",".join(["%r"] * length) + "]"
-            parts.append(f"{key}:{slots}")
-        self._template = "{" + ",".join(parts) + "}"
-        self.size = sum(1 if n is None else n for n in fields.values())
-
-    def encode(self, values: list[float]) -> bytes:
-        """Returns the UTF-8 JSON of the flattened field values (floats, len == self.size)."""
-        # sum() is NaN or inf if any value is (or, harmlessly, if finite values overflow).
-        if not math.isfinite(sum(values)):
-            values = [_finite_or_token(x) for x in values]
-        return (self._template % tuple(values)).encode()
+    try:
+        data = orjson.dumps(message, option=orjson.OPT_SERIALIZE_NUMPY)
+    except orjson.JSONEncodeError:
+        return dumps(message).encode()
+    if b"null" in data:  # a NaN or an infinity (or a key spelling null: exact, only slower)
+        return dumps(message).encode()
+    return data

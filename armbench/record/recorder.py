@@ -20,15 +20,33 @@ the first message is flushed to disk in ``__init__``.
 
 Log time and publish time of every message are the simulation time ``mjData.time`` in ns.
 
+Cost: ``log_step`` runs once per control step, so it is written for speed (measured by
+``python -m armbench.benchmarks.logging_cost``; the figures are in its docstring):
+
+- encoding: each per-step message is built from ``ndarray.tolist()`` and encoded by orjson, which
+  writes every float64 exactly (the shortest text that parses back to it) about 50 times faster than
+  ``repr``. The four messages of a step are then checked at once against their skeleton, the JSON text
+  with every number byte deleted, which is fixed for a run (see :mod:`armbench.record.packing`): a
+  NaN, an infinity, a boolean, a wrong length or shape changes it, and then the step is encoded again
+  by the checked path, which converts and checks every value and raises the errors below;
+- writing: :class:`~armbench.record.writer.McapWriter` appends a step's messages to the open chunk
+  with one ``struct.pack`` each (the mcap library's ``Writer`` spends about 7 µs per message) and
+  compresses a full chunk with zstd level 1 (faster than the library's level 3, and smaller here);
+- nothing else happens per step: the file is flushed only when a chunk is written, and ``/tf`` (60 Hz
+  by default) is the only message that needs kinematics.
+
 Loss window: messages are buffered in the current chunk until it holds ``chunk_size`` bytes of
 uncompressed records; the chunk is then compressed and written, and the file flushed, at once. A
-hard kill (SIGKILL, power loss) loses the unwritten chunk, which :func:`~armbench.record.read_log`
-reports. A 6-joint arm logs about 1.5 kB per step (uncompressed, /tf at 60 Hz), so the default
-256 KiB chunk holds about 0.18 s of a 1 kHz run (measured: 177 steps per chunk).
+step's messages stay in one chunk. A hard kill (SIGKILL, power loss) loses the unwritten chunk, which
+:func:`~armbench.record.read_log` reports. The default 256 KiB chunk holds (measured, ``pd_gravity``,
+/tf at 60 Hz) 326 steps of the planar 2R arm (0.8 kB per step), 163 of the 6-joint PUMA 560
+(1.6 kB) and 145 of the 7-joint RoboTurb (1.8 kB): 0.15 to 0.33 s of a 1 kHz run; a law with
+larger signals fills it sooner (``adaptive`` on the PUMA: 83 steps).
 """
 
 from __future__ import annotations
 
+import json
 import time
 import traceback
 from collections.abc import Mapping
@@ -38,11 +56,13 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
+import orjson
+from mcap.writer import LIBRARY_IDENTIFIER
 
 from armbench.record import foxglove, schemas
-from armbench.record.jsonenc import FlatEncoder, dumps
-from armbench.record.packing import SignalPacker, as_vector
+from armbench.record.jsonenc import dumps
+from armbench.record.packing import NUMBER_BYTES, FlatMessage, SignalPacker
+from armbench.record.writer import COMPRESSIONS, McapWriter
 
 STATUSES = ("completed", "interrupted")
 METADATA_RUN = "armbench"
@@ -50,11 +70,6 @@ METADATA_OUTCOME = "armbench.outcome"
 ATTACHMENT_MODEL = "model.xml"
 ATTACHMENT_CONFIG = "config.json"
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
-
-
-def _ns(t: float) -> int:
-    """Returns a simulation time in s as integer ns (MCAP log time)."""
-    return int(round(t * 1e9))
 
 
 def _metadata_strings(metadata: Mapping[str, Any]) -> dict[str, str]:
@@ -79,12 +94,13 @@ class Recorder:
         tf_period: simulation time between two ``/tf`` messages, s (0 = every step). The first and
             the last step are always written.
         chunk_size: uncompressed bytes per MCAP chunk; also the most a hard kill can lose.
+        compression: chunk compression, ``"zstd"`` or ``""`` (none).
         attachments: further files to attach, name -> (media type, bytes) (e.g. the exact binary
             models that ``replay --verify`` re-simulates).
         library: the writing program and its version, stored in the MCAP header with the mcap library's.
 
     Raises:
-        ValueError: for a negative tf_period or a non-positive chunk_size.
+        ValueError: for a negative tf_period, a non-positive chunk_size or an unknown compression.
         TypeError: when config or metadata hold values that are not data (see ``jsonenc``).
     """
 
@@ -98,6 +114,7 @@ class Recorder:
         metadata: Mapping[str, Any],
         tf_period: float = 1 / 60,
         chunk_size: int = 256 * 1024,
+        compression: str = "zstd",
         attachments: Mapping[str, tuple[str, bytes]] = _EMPTY,
         library: str = "armbench",
     ):
@@ -106,47 +123,50 @@ class Recorder:
             raise ValueError(f"tf_period must be >= 0 s, got {tf_period!r}")
         if chunk_size <= 0:
             raise ValueError(f"chunk_size must be > 0 bytes, got {chunk_size!r}")
+        if compression not in COMPRESSIONS:
+            raise ValueError(f"compression must be one of {COMPRESSIONS}, got {compression!r}")
         # Encode everything that can fail before creating the file.
         config_bytes = dumps(dict(config)).encode()
         run_metadata = _metadata_strings(metadata)
         self.path = Path(path)
         self._model = model
         self._tf = foxglove.FrameTransformsEncoder(model)
-        self._tf_period_ns = _ns(tf_period)
+        self._tf_period_ns = round(tf_period * 1e9)
         # Body poses come from qpos through our own MjData: mj_step leaves data.xpos one step
         # behind data.qpos, and the recorder must not run kinematics on the plant's data.
         self._kin = mujoco.MjData(model)
-        self._last_qpos = np.zeros(model.nq)
+        self._last_state = b""
         self._steps = 0
         self._closed = False
 
         self._file = open(self.path, "wb")  # closed by close()
-        self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
-        self._write_run_records(library, run_metadata, model_xml.encode(), config_bytes, attachments)
+        self._writer = McapWriter(self._file, chunk_size=chunk_size, compression=compression,
+                                  library=f"{library}; {LIBRARY_IDENTIFIER}")
+        self._write_run_records(run_metadata, model_xml.encode(), config_bytes, attachments)
         self._state_ch = self._channel(schemas.TOPIC_STATE, schemas.joint_state_schema())
         self._ref_ch = self._channel(schemas.TOPIC_REFERENCE, schemas.reference_schema())
         self._tf_ch = self._channel(schemas.TOPIC_TF, schemas.frame_transforms_schema())
         self._scene_ch = self._channel(schemas.TOPIC_SCENE, schemas.scene_update_schema())
-        # Known at the first step: the controller/plant keys and the joint-vector lengths.
+        # Known at the first step: the joint-vector lengths and the controller/plant keys.
+        self._state: FlatMessage | None = None
+        self._ref: FlatMessage | None = None
         self._signals: SignalPacker | None = None
         self._plant: SignalPacker | None = None
-        self._ctrl_ch = self._plant_ch = 0
-        self._n: dict[str, int] = {}
+        self._skeleton = b""
+        self._channels = ()
         self._next_tf_ns = 0
         self._last_t_ns = 0
         self._last_tf_ns: int | None = None
 
-    def _write_run_records(self, library: str, run_metadata: dict[str, str], model_xml: bytes,
-                           config: bytes, attachments: Mapping[str, tuple[str, bytes]]) -> None:
-        """Writes the header, the run metadata and the attachments, and flushes them to disk."""
-        self._writer.start(profile="", library=f"{library}; {LIBRARY_IDENTIFIER}")
+    def _write_run_records(self, run_metadata: dict[str, str], model_xml: bytes, config: bytes,
+                           attachments: Mapping[str, tuple[str, bytes]]) -> None:
+        """Writes the run metadata and the attachments (the writer flushes each to disk)."""
         self._writer.add_metadata(METADATA_RUN, run_metadata)
         created = time.time_ns()
         self._writer.add_attachment(created, 0, ATTACHMENT_MODEL, "application/xml", model_xml)
         self._writer.add_attachment(created, 0, ATTACHMENT_CONFIG, "application/json", config)
         for name, (media_type, blob) in attachments.items():
             self._writer.add_attachment(created, 0, name, media_type, bytes(blob))
-        self._file.flush()
 
     def _channel(self, topic: str, schema: dict[str, Any]) -> int:
         schema_id = self._writer.register_schema(schema["title"], "jsonschema",
@@ -172,20 +192,20 @@ class Recorder:
             if np.ndim(value) != 1:
                 raise ValueError(f"{name} must be a vector, got shape {np.shape(value)}")
         n = {name: len(value) for name, value in vectors.items()}
-        packers = (SignalPacker(schemas.TOPIC_CONTROLLER, signals),
-                   SignalPacker(schemas.TOPIC_PLANT, plant))  # may raise: nothing written yet
-        self._n = n
-        self._signals, self._plant = packers
-        self._state_enc = FlatEncoder({"t": None, "q": n["q"], "qd": n["qd"], "tau": n["tau"],
-                                       "qpos": self._model.nq, "qvel": self._model.nv})
-        self._ref_enc = FlatEncoder({"t": None, "q_ref": n["q_ref"], "qd_ref": n["qd_ref"],
-                                     "qdd_ref": n["qdd_ref"]})
-        self._ctrl_ch = self._channel(schemas.TOPIC_CONTROLLER,
-                                      schemas.controller_schema(self._signals.shapes))
-        self._plant_ch = self._channel(schemas.TOPIC_PLANT,
-                                       schemas.plant_schema(self._plant.shapes))
+        n.update(qpos=self._model.nq, qvel=self._model.nv)
+        state = {name: n[name] for name in ("q", "qd", "tau", "qpos", "qvel")}
+        ref = {name: n[name] for name in ("q_ref", "qd_ref", "qdd_ref")}
+        messages = (FlatMessage(schemas.TOPIC_STATE, state, names={k: k for k in state}),
+                    FlatMessage(schemas.TOPIC_REFERENCE, ref, names={k: k for k in ref}),
+                    SignalPacker(schemas.TOPIC_CONTROLLER, signals),
+                    SignalPacker(schemas.TOPIC_PLANT, plant))  # may raise: nothing written yet
+        self._state, self._ref, self._signals, self._plant = messages
+        self._skeleton = b"".join(m.skeleton for m in messages)
+        ctrl_ch = self._channel(schemas.TOPIC_CONTROLLER, schemas.controller_schema(self._signals.shapes))
+        plant_ch = self._channel(schemas.TOPIC_PLANT, schemas.plant_schema(self._plant.shapes))
+        self._channels = (self._state_ch, self._ref_ch, ctrl_ch, plant_ch)
         scene = dumps(foxglove.scene_update(self._model, t_ns)).encode()
-        self._writer.add_message(self._scene_ch, t_ns, scene, t_ns)
+        self._writer.add_message(self._scene_ch, t_ns, scene)
         self._next_tf_ns = t_ns
 
     def log_step(
@@ -229,41 +249,40 @@ class Recorder:
         if self._closed:
             raise RuntimeError(f"Recorder for {self.path} is closed")
         t = float(t)
-        t_ns = _ns(t)
-        vectors = {"q": q, "qd": qd, "tau": tau, "q_ref": q_ref, "qd_ref": qd_ref,
-                   "qdd_ref": qdd_ref}
-        if self._signals is None:
-            self._first_step(t_ns, vectors, signals, plant)
-        n = self._n
-        state = [t]
-        state += as_vector("q", q, n["q"])
-        state += as_vector("qd", qd, n["qd"])
-        state += as_vector("tau", tau, n["tau"])
-        state += np.asarray(qpos, dtype=float).tolist()
-        state += np.asarray(qvel, dtype=float).tolist()
-        ref = [t]
-        ref += as_vector("q_ref", q_ref, n["q_ref"])
-        ref += as_vector("qd_ref", qd_ref, n["qd_ref"])
-        ref += as_vector("qdd_ref", qdd_ref, n["qdd_ref"])
-        ctrl = self._signals.encode(t, signals)
-        plant_msg = self._plant.encode(t, plant)
-        add = self._writer.add_message
-        add(self._state_ch, t_ns, self._state_enc.encode(state), t_ns)
-        add(self._ref_ch, t_ns, self._ref_enc.encode(ref), t_ns)
-        add(self._ctrl_ch, t_ns, ctrl, t_ns)
-        add(self._plant_ch, t_ns, plant_msg, t_ns)
+        t_ns = round(t * 1e9)
+        if self._state is None:
+            self._first_step(t_ns, {"q": q, "qd": qd, "tau": tau, "q_ref": q_ref, "qd_ref": qd_ref,
+                                    "qdd_ref": qdd_ref}, signals, plant)
+        # The fast path (see armbench.record.packing): unchecked lists for orjson, then one check of the
+        # step's four messages against their skeleton; anything else takes the checked path.
+        try:
+            messages = (
+                orjson.dumps({"t": t, "q": q.tolist(), "qd": qd.tolist(), "tau": tau.tolist(),
+                              "qpos": qpos.tolist(), "qvel": qvel.tolist()}),
+                orjson.dumps({"t": t, "q_ref": q_ref.tolist(), "qd_ref": qd_ref.tolist(),
+                              "qdd_ref": qdd_ref.tolist()}),
+                orjson.dumps(self._signals.plain(t, signals)),
+                orjson.dumps(self._plant.plain(t, plant)),
+            )
+            fast = b"".join(messages).translate(None, NUMBER_BYTES) == self._skeleton
+        except Exception:  # noqa: BLE001 - the checked path below raises the proper error, if any
+            fast = False
+        if not fast:  # every message is encoded (every value checked) before the first is written
+            messages = (
+                self._state.encode(t, {"q": q, "qd": qd, "tau": tau, "qpos": qpos, "qvel": qvel}),
+                self._ref.encode(t, {"q_ref": q_ref, "qd_ref": qd_ref, "qdd_ref": qdd_ref}),
+                self._signals.encode(t, signals),
+                self._plant.encode(t, plant),
+            )
+        self._writer.add_messages(t_ns, zip(self._channels, messages, strict=True))
         if t_ns >= self._next_tf_ns:
             self._write_tf(qpos, t_ns)
             self._next_tf_ns += self._tf_period_ns
             if self._next_tf_ns <= t_ns:  # a jump in time: don't catch up with a burst
                 self._next_tf_ns = t_ns + self._tf_period_ns
-        else:  # kept for the last step's /tf, written at close
-            np.copyto(self._last_qpos, qpos)
+        self._last_state = messages[0]  # holds qpos for the last step's /tf, written at close
         self._last_t_ns = t_ns
         self._steps += 1
-        # A chunk is written when full; flush it to the OS at once so a kill loses at most
-        # the chunk in progress (a no-op costing well under a microsecond otherwise).
-        self._file.flush()
 
     def _write_tf(self, qpos: np.ndarray, t_ns: int) -> None:
         kin = self._kin
@@ -272,7 +291,7 @@ class Recorder:
         # Non-finite poses (a diverged run) are not drawn: Foxglove's schema has no NaN.
         # The NaNs are in /armbench/state.
         if self._tf.load(kin.xpos, kin.xquat):
-            self._writer.add_message(self._tf_ch, t_ns, self._tf.encode(t_ns).encode(), t_ns)
+            self._writer.add_message(self._tf_ch, t_ns, self._tf.encode(t_ns))
         self._last_tf_ns = t_ns
 
     def close(
@@ -307,7 +326,9 @@ class Recorder:
         self._closed = True
         try:
             if self._steps and self._last_tf_ns != self._last_t_ns:
-                self._write_tf(self._last_qpos, self._last_t_ns)
+                # qpos read back from the step's own message: exact, and no copy at every step
+                qpos = np.asarray(json.loads(self._last_state)["qpos"], dtype=np.float64)  # null -> NaN
+                self._write_tf(qpos, self._last_t_ns)
             self._writer.add_metadata(METADATA_OUTCOME, outcome)
             self._writer.finish()
         finally:

@@ -99,8 +99,8 @@ def run(recorder: Recorder, model: mujoco.MjModel, steps: int, *, nan_from: int 
             qdd_ref = np.array([np.nan, np.inf, -np.inf])
             signals["error_norm"] = np.nan
         plant = {"end_effector_position": data.site_xpos[ee].copy(), "clipped_actions": raw != tau}
-        recorder.log_step(data.time, data.qpos, data.qvel, q=data.qpos, qd=data.qvel, tau=tau, q_ref=q_ref, qd_ref=qd_ref,
-                          qdd_ref=qdd_ref, signals=signals, plant=plant)
+        recorder.log_step(data.time, data.qpos, data.qvel, q=data.qpos, qd=data.qvel, tau=tau, q_ref=q_ref,
+                          qd_ref=qd_ref, qdd_ref=qdd_ref, signals=signals, plant=plant)
         written.add("/armbench/state", t=t, q=data.qpos, qd=data.qvel, tau=tau, qpos=data.qpos,
                     qvel=data.qvel)
         written.add("/armbench/reference", t=t, q_ref=q_ref, qd_ref=qd_ref, qdd_ref=qdd_ref)

@@ -7,7 +7,7 @@ import struct
 import numpy as np
 import pytest
 
-from armbench.record.jsonenc import FlatEncoder, dumps
+from armbench.record.jsonenc import dumps, encode_flat
 
 
 def _strict_loads(text: str):
@@ -59,13 +59,52 @@ def test_objects_that_are_not_data_are_rejected_with_their_type():
         dumps({"x": object()})
 
 
+def _bit_patterns(message: dict) -> dict:
+    """Returns each field of a decoded message as the uint64 bit patterns of its float64 values."""
+    return {k: np.asarray(v, dtype=np.float64).view(np.uint64).tolist() for k, v in message.items()}
+
+
+def _hard_floats() -> np.ndarray:
+    """Returns float64 values whose shortest text is awkward: extremes, subnormals, exponents, random bits."""
+    rng = np.random.default_rng(1)
+    special = [5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, -0.0, 0.0, 0.1, 1 / 3, 1e-5, 1e-7,
+               1e16, 1e21, 1e22, 2.0**53 + 2, 123456789012345678.0, 1.0, 100.0]  # fmt: skip
+    bits = rng.integers(0, 2**64, 2000, dtype=np.uint64, endpoint=False).view(np.float64)
+    scaled = rng.standard_normal(2000) * 10.0 ** rng.integers(-300, 300, 2000)
+    values = np.concatenate([special, rng.standard_normal(2000), scaled, bits])
+    return values[np.isfinite(values)]
+
+
+def test_encode_flat_reads_back_the_values_of_dumps_bit_for_bit():
+    """The fast encoder and the plain one give the same float64 values, for every awkward float."""
+    values = _hard_floats()
+    message = {"t": float(values[0]), "np_scalar": values[1], "q": values[2:8], "%odd key\"": values,
+               "ünïcode": values[::-1].copy()}  # fmt: skip
+    fast, plain = _strict_loads(encode_flat(message)), _strict_loads(dumps(message))
+    assert list(fast) == list(message)
+    assert _bit_patterns(fast) == _bit_patterns(plain)
+    assert _bit_patterns(fast)["%odd key\""] == values.view(np.uint64).tolist()
+
+
 @pytest.mark.parametrize("values", [
-    [0.25, 1.0, -2.0, 3.5, 1e-300],
     [0.25, math.nan, math.inf, -math.inf, -0.0],
-    [1e308, 1e308, 1.0, 2.0, 3.0],  # a finite sum overflows: the slow path must still be exact
+    [math.inf, 1.0, 2.0, 3.0, 4.0],
+    [1e308, 1e308, 1.0, 2.0, -math.inf],
 ])
-def test_flat_encoder_gives_the_same_text_as_dumps(values):
-    """Flat encoder gives the same text as dumps."""
-    fields = {"t": None, "q": 3, "%odd key\"": 1}
-    expected = dumps({"t": values[0], "q": values[1:4], "%odd key\"": values[4:5]}).encode()
-    assert FlatEncoder(fields).encode(values) == expected
+def test_encode_flat_writes_non_finite_values_as_dumps_does(values):
+    """NaN and the infinities give exactly the text of dumps (null, 1e999, -1e999)."""
+    message = {"t": values[0], "q": np.array(values[1:4]), "s": values[4]}
+    assert encode_flat(message) == dumps(message).encode()
+
+
+def test_encode_flat_falls_back_to_dumps_for_arrays_orjson_refuses():
+    """A strided (non-contiguous) array is encoded all the same, with the values of dumps."""
+    values = np.arange(12.0) / 7
+    message = {"t": 0.5, "q": values[::3]}
+    assert _bit_patterns(_strict_loads(encode_flat(message))) == _bit_patterns(_strict_loads(dumps(message)))
+
+
+def test_encode_flat_rejects_objects_that_are_not_data_with_their_type():
+    """Encode flat rejects objects that are not data with their type."""
+    with pytest.raises(TypeError, match="cannot write a object"):
+        encode_flat({"x": object()})

@@ -9,6 +9,7 @@ import pytest
 from mcap.reader import make_reader
 
 from armbench.record import Recorder, read_log
+from armbench.record.packing import FlatMessage
 from armbench.record.scan import scan_mcap
 from armbench.record.validation import validate
 
@@ -182,7 +183,8 @@ def test_signal_keys_and_vector_lengths_are_fixed_by_the_first_step(tmp_path, mo
     data = mujoco.MjData(model)
     z = np.zeros(3)
     with Recorder(tmp_path / "run.mcap", model, model_xml="", config={}, metadata={}) as rec:
-        rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z, signals={"e": 1.0})
+        rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z,
+                     signals={"e": 1.0})
         with pytest.raises(ValueError, match=r"missing \['e'\], unexpected \['f'\]"):
             rec.log_step(data.time, data.qpos, data.qvel, q=z, qd=z, tau=z, q_ref=z, qd_ref=z, qdd_ref=z,
                          signals={"f": 1.0})
@@ -214,3 +216,57 @@ def test_non_finite_body_poses_are_not_drawn(tmp_path, model):
     log = read_log(tmp_path / "run.mcap")
     np.testing.assert_allclose(log.topics["/tf"]["t"], [0, 0.002])
     assert np.isnan(log.topics["/armbench/state"]["qpos"][1, 1])  # the NaN is kept there
+
+
+def _log_steps(path, model, steps, as_lists: bool) -> None:
+    """Logs scripted steps from float64 arrays, or from the same values as Python lists."""
+    convert = (lambda v: v.tolist() if isinstance(v, np.ndarray) else v) if as_lists else (lambda v: v)
+    data = mujoco.MjData(model)
+    with Recorder(path, model, model_xml=MODEL_XML, config=CONFIG, metadata=METADATA, tf_period=0.005) as rec:
+        for t, q, signals, plant in steps:
+            data.qpos[:] = q
+            rec.log_step(t, convert(data.qpos), convert(data.qvel), q=convert(q), qd=convert(-q), tau=convert(2 * q),
+                         q_ref=convert(q + 1), qd_ref=convert(q - 1), qdd_ref=convert(q / 3),
+                         signals={k: convert(v) for k, v in signals.items()},
+                         plant={k: convert(v) for k, v in plant.items()})  # fmt: skip
+
+
+def test_float_arrays_take_the_fast_path_and_log_what_the_checked_path_logs(tmp_path, model, monkeypatch):
+    """A run logged from float64 arrays (the fast path) reads back bit for bit as from lists (the checked path).
+
+    Step 30 holds a NaN and an infinity: that step alone goes through the checked path in both runs.
+    """
+    rng = np.random.default_rng(5)
+    steps = []
+    for k in range(60):
+        q = rng.standard_normal(3) * 10.0 ** rng.integers(-5, 5)
+        signals = {"s": rng.standard_normal(3), "act_time": np.float64(rng.random() * 1e-5)}
+        plant = {"end_effector_position": rng.standard_normal(3), "clipped": float(k % 2)}
+        if k == 30:
+            q, signals["act_time"] = np.array([np.nan, np.inf, 0.5]), np.float64(-np.inf)
+        steps.append((0.001 * k, q, signals, plant))
+    checked = []
+    monkeypatch.setattr(FlatMessage, "encode", lambda self, t, values, _encode=FlatMessage.encode: (
+        checked.append(self.topic) or _encode(self, t, values)))
+    _log_steps(tmp_path / "fast.mcap", model, steps, as_lists=False)
+    assert len(checked) == 4  # step 30 only
+    _log_steps(tmp_path / "checked.mcap", model, steps, as_lists=True)
+    assert len(checked) == 4 + 4 * 60
+    fast, slow = read_log(tmp_path / "fast.mcap"), read_log(tmp_path / "checked.mcap")
+    assert np.isnan(fast.topics["/armbench/state"]["q"][30, 0])
+    assert fast.topics["/armbench/controller"]["act_time"][30] == -np.inf
+    for topic in (*ARMBENCH_TOPICS, "/tf"):
+        assert fast.topics[topic].keys() == slow.topics[topic].keys()
+        for name, values in slow.topics[topic].items():
+            _assert_bit_identical(fast.topics[topic][name], values, f"{topic} {name}")
+
+
+def test_uncompressed_logs_read_back_like_compressed_ones(tmp_path, model):
+    """compression="" writes plain chunks that read back to the same arrays."""
+    record(tmp_path / "zstd.mcap", model, 200)
+    record(tmp_path / "plain.mcap", model, 200, compression="")
+    zstd, plain = read_log(tmp_path / "zstd.mcap"), read_log(tmp_path / "plain.mcap")
+    for topic, fields in zstd.topics.items():
+        for name, values in fields.items():
+            _assert_bit_identical(plain.topics[topic][name], values, f"{topic} {name}")
+    assert (tmp_path / "plain.mcap").stat().st_size > 2 * (tmp_path / "zstd.mcap").stat().st_size
