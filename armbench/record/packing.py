@@ -102,7 +102,7 @@ class SignalPacker(FlatMessage):
     """The message of a fixed-key dict of scalars and 1-D vectors (controller signals, plant info).
 
     The keys and the shape of every value are fixed by the first dict seen; booleans are written as
-    floats (True = 1.0).
+    floats (True = 1.0), integers as JSON numbers.
 
     Args:
         topic: the topic, for error messages.
