@@ -20,8 +20,10 @@ Python's ``json`` and JavaScript's ``JSON.parse`` turn it into infinity, so a di
 the sign of its overflow. The NaN payload bits are not kept: every NaN reads back as the default
 quiet NaN.
 
-:func:`encode_flat` is the fast path for the per-step messages (orjson, about 50 times faster than
-``repr`` on the development machine): the same values as :func:`dumps`, not always the same text.
+:func:`encode_flat` encodes a per-step message with orjson (about 50 times faster than ``repr`` on the
+development machine), and with :func:`dumps` when it holds a non-finite value: the values :func:`dumps`
+gives, not always the same text. (The recorder's fastest path, without any conversion or check, is
+described in :mod:`armbench.record.packing`.)
 """
 
 from __future__ import annotations

@@ -1,19 +1,20 @@
 """McapWriter: the mcap library's chunked file layout, without its per-message Python cost.
 
 The mcap library's ``Writer.add_message`` builds a record object and writes it field by field through
-a ``BytesIO`` (about 7 µs per message on the development machine, four messages per control step).
-This writer produces the same bytes as ``mcap.writer.Writer`` with its default options (every index,
+a ``BytesIO`` (about 7 µs per message on the development machine, and a control step logs four). This
+writer produces the same bytes as ``mcap.writer.Writer`` with its default options (every index,
 statistics, summary offsets, chunk and summary CRCs, no data-section CRC), as a test checks byte for
-byte, but appends a message to the open chunk with one ``struct.pack`` and keeps its message index as
-two lists, packed once per chunk. Every other record is written with the mcap library's own record
-classes.
+byte, but appends a message to the open chunk with one ``struct.pack`` and its message index entry
+with another; a channel's entries are already the body of its message index record when the chunk is
+written. Messages, chunks, message indexes and attachments are packed here (the library copies an
+attachment's data three times); the other records are written by the mcap library's record classes.
 
 Differences from ``mcap.writer.Writer``: the header is written by the constructor; zstd chunks are
-compressed at level 1 by one reused compressor (the library calls ``zstandard.compress`` at level 3:
-level 1 is faster on these JSON chunks and compresses them better); every message has
-``publish_time == log_time`` and sequence 0; and the stream is flushed after each chunk, attachment and
-metadata record, so what is written is on its way to disk at once (the position is counted, so the
-stream need not be seekable).
+compressed at level 1 by one reused compressor (the library calls ``zstandard.compress`` at level 3;
+level 1 is twice as fast on these JSON chunks and compresses them better); every message has
+``publish_time == log_time`` and sequence 0; :meth:`McapWriter.add_messages` keeps a group of messages
+in one chunk; and the stream is flushed after each chunk, attachment and metadata record, so what is
+written is on its way to disk at once (the position is counted, so the stream need not be seekable).
 """
 
 from __future__ import annotations
