@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import platform
-import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -17,12 +15,16 @@ import mujoco
 import numpy as np
 
 import armbench
+from armbench import checks
+from armbench.benchmarks.episode_record import from_history
+from armbench.benchmarks.loop import ClosedLoop, History
 from armbench.benchmarks.metrics import episode_metrics
 from armbench.controllers import make_controller
-from armbench.controllers.base import Observation
-from armbench.dynamics import DynamicsModel, perturbed_robot_model_for
+from armbench.dynamics import DynamicsModel, perturbed_robot_model_for, simplified_model_for
 from armbench.envs.arm_env import ArmEnv
 from armbench.envs.plant import model_to_bytes
+from armbench.envs.scenarios import get_scenario
+from armbench.record.fanout import fan_out
 
 # Stream of the seed that perturbs the controller's model, kept apart from the env's own stream.
 _MODEL_ERROR_STREAM = 1
@@ -53,6 +55,27 @@ class RunConfig:
     control_period: float | None = None
     initial_noise: float = 0.0
 
+    def __post_init__(self) -> None:
+        """Checks the values' types and ranges, and writes the scenario in its canonical form.
+
+        The canonical scenario gives one condition one configuration (and one key). The names, gains and task
+        parameters are checked further when the episode is built (``make_env``, ``make_controller``).
+
+        Raises:
+            ValueError: for a value of the wrong type or out of range (the message names it), or an unknown or
+                malformed scenario (the message lists the valid ones).
+        """
+        for key in ("robot", "controller", "task", "scenario"):
+            checks.text(getattr(self, key), key)
+        object.__setattr__(self, "seed", checks.seed(self.seed))
+        object.__setattr__(self, "gains", checks.table(self.gains, "gains"))
+        object.__setattr__(self, "task_params", checks.table(self.task_params, "task_params"))
+        for key in ("duration", "timestep", "control_period"):
+            object.__setattr__(self, key, checks.optional_number(getattr(self, key), key, checks.POSITIVE, "s"))
+        initial_noise = checks.number(self.initial_noise, "initial_noise", checks.NON_NEGATIVE, "joint units")
+        object.__setattr__(self, "initial_noise", initial_noise)
+        object.__setattr__(self, "scenario", get_scenario(self.scenario).name)
+
     def to_dict(self) -> dict[str, Any]:
         """Returns the configuration as plain JSON-compatible data."""
         return json.loads(json.dumps(dataclasses.asdict(self), default=_to_json))
@@ -73,11 +96,6 @@ class RunConfig:
             raise ValueError(f"run configuration lacks {missing}")
         return cls(**values)
 
-    @property
-    def config_id(self) -> str:
-        """Returns a short hash that identifies this configuration (used to skip finished episodes)."""
-        canonical = json.dumps(self.to_dict(), sort_keys=True)
-        return hashlib.sha1(canonical.encode()).hexdigest()[:12]
 
 
 def _to_json(value: Any) -> Any:
@@ -90,46 +108,18 @@ def _to_json(value: Any) -> Any:
 
 
 @dataclass
-class History:
-    """The sampled episode, one row per control instant (before the step); see ``metrics``."""
-
-    t: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    q_ref: np.ndarray
-    qd_ref: np.ndarray
-    qdd_ref: np.ndarray
-    tau: np.ndarray
-    qpos: np.ndarray
-    qvel: np.ndarray
-    act_time: np.ndarray
-    loop_closure_error: np.ndarray  # m, NaN for serial robots
-
-    @classmethod
-    def empty(cls, n_steps: int, n: int, nq: int, nv: int) -> History:
-        """Returns a history with room for n_steps samples."""
-        joint = lambda: np.zeros((n_steps, n))  # noqa: E731
-        return cls(
-            np.zeros(n_steps), joint(), joint(), joint(), joint(), joint(), joint(),
-            np.zeros((n_steps, nq)), np.zeros((n_steps, nv)), np.zeros(n_steps), np.full(n_steps, np.nan),
-        )  # fmt: skip
-
-    def truncated(self, n: int) -> History:
-        """Returns the first n samples."""
-        return History(**{f.name: getattr(self, f.name)[:n] for f in dataclasses.fields(self)})
-
-
-@dataclass
 class EpisodeResult:
     """What an episode produced."""
 
     config: RunConfig
-    metrics: dict[str, float]
+    metrics: dict[str, float | list[float]]
     diverged: bool
     reason: str
     steps: int
     history: History
     joint_units: tuple[str, ...] = ()
+    gains: dict[str, Any] = field(default_factory=dict)
+    plant_model: mujoco.MjModel | None = None
 
 
 def versions() -> dict[str, str]:
@@ -143,8 +133,8 @@ def versions() -> dict[str, str]:
     }
 
 
-def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None) -> ArmEnv:
-    """Returns the env of an episode."""
+def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None, max_steps: int | None = None) -> ArmEnv:
+    """Returns the env of an episode (max_steps: the episode length limit, None for ArmEnv's default)."""
     return ArmEnv(
         config.robot,
         task=config.task,
@@ -155,12 +145,17 @@ def make_env(config: RunConfig, plant_model: mujoco.MjModel | None = None) -> Ar
         control_period=config.control_period,
         initial_noise=config.initial_noise,
         plant_model=plant_model,
+        max_steps=max_steps,
     )
 
 
 def controller_model_for(env: ArmEnv, config: RunConfig) -> DynamicsModel:
-    """Returns the controller's belief: the nominal robot, perturbed when the scenario says so."""
+    """Returns the controller's belief: the nominal robot, perturbed or simplified when the scenario says so."""
     error = env.scenario.model_error
+    if env.scenario.simplified_model:
+        if error:
+            raise ValueError(f"scenario {env.scenario.name!r}: a simplified model cannot also be perturbed")
+        return simplified_model_for(env.scenario.simplified_model, env.robot.name, env.nominal_model, env.joint_names)
     if not error:
         return env.robot_model()
     rng = np.random.default_rng([config.seed, _MODEL_ERROR_STREAM])
@@ -172,6 +167,8 @@ def run_episode(
     log_path: str | Path | None = None,
     plant_model: mujoco.MjModel | None = None,
     controller_model: DynamicsModel | None = None,
+    sinks: Sequence[Callable[[ArmEnv], Any]] = (),
+    max_steps: int | None = None,
 ) -> EpisodeResult:
     """Runs one episode and returns its metrics and history; optionally logs it to MCAP.
 
@@ -185,91 +182,50 @@ def run_episode(
             replays the logged one); None: build it.
         controller_model: the controller's model to use instead of ``controller_model_for`` (``--verify``
             replays the logged one); None: build it.
+        sinks: further sinks for the steps, each built from the env (``lambda env: LiveStream(env.model)``);
+            they get what the log gets, and are closed like it.
+        max_steps: the most control steps the episode may have (None: ``ArmEnv``'s limit,
+            ``ARMBENCH_LIMIT_MAX_STEPS`` or 1,000,000).
     """
-    env = make_env(config, plant_model)
+    env = make_env(config, plant_model, max_steps)
     model = controller_model if controller_model is not None else controller_model_for(env, config)
     controller = make_controller(config.controller, env, config.gains, model=model)
-    obs, info = env.reset(seed=config.seed)
-    data = env.data
-    history = History.empty(env.n_steps, env.n_joints, env.model.nq, env.model.nv)
-    recorder = _open_recorder(log_path, env, config, controller, model) if log_path else None
-    diverged, reason, steps = False, "", 0
-    noisy = bool(env.scenario.position_noise or env.scenario.velocity_noise)  # then log what the controller saw
+    extra = [make(env) for make in sinks]
+    recorder = fan_out(_open_recorder(log_path, env, config, controller, model) if log_path else None, *extra)
+    loop = ClosedLoop(env, controller, recorder)
     try:
-        for k in range(env.n_steps):
-            start = time.perf_counter()
-            tau = np.asarray(controller.act(obs), dtype=float)
-            history.act_time[k] = time.perf_counter() - start
-            if tau.shape != (env.n_joints,) or not np.isfinite(tau).all():
-                diverged, reason = True, f"controller returned {tau.tolist()} at t = {data.time:.6g} s"
-                break
-            applied = env.clip_action(tau)
-            q, qd = env.true_state()
-            history.t[k] = data.time
-            history.q[k], history.qd[k], history.tau[k] = q, qd, applied
-            history.q_ref[k], history.qd_ref[k], history.qdd_ref[k] = obs["q_ref"], obs["qd_ref"], obs["qdd_ref"]
-            history.qpos[k], history.qvel[k] = data.qpos, data.qvel
-            history.loop_closure_error[k] = info.get("loop_closure_error", np.nan)
-            if recorder is not None:
-                recorder.log_step(
-                    data.time, data.qpos, data.qvel, q=q, qd=qd, tau=applied, q_ref=obs["q_ref"], qd_ref=obs["qd_ref"],
-                    qdd_ref=obs["qdd_ref"], signals={"act_time": history.act_time[k], **controller.signals()},
-                    plant=_plant_signals(info, applied, tau, obs if noisy else None),
-                )  # fmt: skip
-            steps = k + 1
-            obs, _, terminated, _, info = env.step(tau)
-            if terminated:
-                diverged, reason = True, f"simulation diverged at t = {data.time:.6g} s"
-                break
+        history = loop.run(seed=config.seed)
     except BaseException as error:
         if recorder is not None:
             recorder.close(status="interrupted", error=f"{type(error).__name__}: {error}")
         raise
-    history = history.truncated(steps)
-    metrics = episode_metrics(
-        history.t, history.q, history.qd, history.q_ref, history.tau,
-        env.torque_limit, history.act_time, env.control_period, env.joint_speed_limit,
-        history.loop_closure_error,
-    )  # fmt: skip
+    metrics = episode_metrics(from_history(history, env, model))
+    summary = {"metrics": metrics, "diverged": loop.diverged, "reason": loop.reason, "steps": loop.steps}
     if recorder is not None:
-        recorder.close(summary={"metrics": metrics, "diverged": diverged, "reason": reason, "steps": steps})
+        recorder.close(summary=summary)
     env.close()
-    return EpisodeResult(config, metrics, diverged, reason, steps, history, env.joint_units)
+    return EpisodeResult(config, metrics, loop.diverged, loop.reason, loop.steps, history, env.joint_units,
+                         resolved_gains(controller), env.model)  # fmt: skip
 
 
-def _plant_signals(
-    info: dict[str, Any], applied: np.ndarray, commanded: np.ndarray, measured: Observation | None
-) -> dict[str, Any]:
-    """Returns the per-step plant quantities logged on /armbench/plant.
-
-    They come from the env's info, plus, when the scenario adds sensor noise, the readings the controller saw
-    (``q_measured``, ``qd_measured``; the state topic holds the true values).
-    """
-    signals = {"end_effector_position": info["end_effector_position"],
-               "clipped": float(np.count_nonzero(applied != commanded))}  # fmt: skip
-    if measured is not None:
-        signals["q_measured"], signals["qd_measured"] = measured["q"], measured["qd"]
-    for key in _LOGGED_INFO:
-        if key in info:
-            signals[key] = np.asarray(info[key], dtype=float)
-    return signals
-
-
-# Robot-specific info entries worth logging when present (joint speed limits, closed chains).
-_LOGGED_INFO = ("speed_limit_exceeded", "platform_pose", "loop_closure_error")
+def resolved_gains(controller: Any) -> dict[str, Any]:
+    """Returns the controller's gains as they ran (defaults and overrides resolved), as JSON data."""
+    return {key: _to_json(value) if isinstance(value, (np.ndarray, np.generic)) else value
+            for key, value in dataclasses.asdict(controller).items()}  # fmt: skip
 
 
 def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, model: DynamicsModel):
-    """Returns a Recorder for the episode, with the models and the configuration attached."""
+    """Returns a Recorder for the episode, with the plant, the controller's model and the configuration attached.
+
+    The controller's model is attached as an MJB when it is built from an MjModel (``model.model``).
+    """
     from armbench.record import Recorder
 
-    gains = {key: _to_json(value) if isinstance(value, np.ndarray) else value
-             for key, value in dataclasses.asdict(controller).items()}  # fmt: skip
     metadata = {
         **versions(),
         "robot": config.robot,
         "controller": config.controller,
-        "gains": gains,
+        "gains": resolved_gains(controller),
         "task": config.task,
         "task_params": dict(config.task_params),
         "scenario": config.scenario,
@@ -282,14 +238,16 @@ def _open_recorder(log_path, env: ArmEnv, config: RunConfig, controller: Any, mo
         "camera": env.robot.camera,
     }
     binary = "application/x-mujoco-mjb"
+    attachments = {"model.mjb": (binary, model_to_bytes(env.model))}
+    belief = getattr(model, "model", None)
+    if isinstance(belief, mujoco.MjModel):
+        attachments["controller_model.mjb"] = (binary, model_to_bytes(belief))
     return Recorder(
         log_path,
         env.model,
         model_xml=env.plant_xml,
         config=config.to_dict(),
         metadata=metadata,
-        attachments={
-            "model.mjb": (binary, model_to_bytes(env.model)),
-            "controller_model.mjb": (binary, model_to_bytes(model.model)),
-        },
+        attachments=attachments,
+        library=f"armbench {armbench.__version__}",
     )

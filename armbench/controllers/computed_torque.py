@@ -10,6 +10,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from armbench.checks import POSITIVE
 from armbench.controllers.base import Observation, register_controller
 from armbench.controllers.gains import GainContext, acceleration_gains
 from armbench.dynamics import DynamicsModel
@@ -18,16 +19,18 @@ from armbench.dynamics import DynamicsModel
 @register_controller("computed_torque")
 @dataclass
 class ComputedTorque:
-    """tau = M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_ref / w), u = qdd_ref + Kd de + Kp e.
+    """tau = M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_r / w), u = qdd_ref + Kd de + Kp e.
 
     Everything that is a smooth function of the measured state is cancelled at that state (M, C, g and the
-    viscous friction D qd); the Coulomb friction F takes its sign from the reference velocity. The measured
-    velocity crosses zero at every reversal, where the plant's dry friction sticks and the measured sign
-    turns each small oscillation into a torque step of 2F: on the PUMA sinusoid (6 s, seed 1) the measured
-    sign gives 1.5e-3 rad RMS, the reference's 2.3e-4. With the exact model the error then obeys
-    e'' + Kd e' + Kp e = M(q)^-1 F (s_plant - tanh(qd_ref / w)), s_plant the plant's normalised dry friction,
-    which is zero wherever the joint slides in the reference's direction (|qd|, |qd_ref| outside both
-    friction zones), and the linear error dynamics hold exactly there.
+    viscous friction D qd); the Coulomb friction F takes its sign from qd_r = qd_ref + (Kp / Kd) e, the
+    velocity the error dynamics ask for. The measured velocity crosses zero at every reversal, where the
+    plant's dry friction sticks and the measured sign turns each small oscillation into a torque step of 2F
+    (on the PUMA sinusoid, 6 s, seed 1: 1.5e-3 rad RMS against 2.3e-4); the reference velocity alone is zero
+    at a set point, so nothing would break the dry friction there (the PUMA's step stops 0.038 rad short;
+    with qd_r, 2.6e-9 rad). With the exact model the error then obeys
+    e'' + Kd e' + Kp e = M(q)^-1 F (s_plant - tanh(qd_r / w)), s_plant the plant's normalised dry friction,
+    which is zero wherever the joint slides in qd_r's direction (|qd|, |qd_r| outside both friction zones):
+    there the linear error dynamics hold exactly.
 
     Attributes:
         kp: 1/s^2, shape (n,).
@@ -37,6 +40,8 @@ class ComputedTorque:
     name: ClassVar[str]
     description: ClassVar[str] = "computed torque (inverse dynamics with PD on the acceleration)"
     per_joint: ClassVar[tuple[str, ...]] = ("kp", "kd")
+    # e'' + Kd e' + Kp e = 0 is stable for Kp, Kd > 0, and qd_r divides by Kd.
+    gain_ranges: ClassVar[dict] = {"kp": POSITIVE, "kd": POSITIVE}
     kp: Any = 100.0
     kd: Any = 20.0
 
@@ -55,11 +60,15 @@ class ComputedTorque:
         return obs["qdd_ref"] + self.kd * (obs["qd_ref"] - obs["qd"]) + self.kp * (obs["q_ref"] - obs["q"])
 
     def act(self, obs: Observation) -> np.ndarray:
-        """Returns M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_ref / w) for the commanded acceleration u."""
+        """Returns M(q) u + C(q, qd) qd + g(q) + D qd + F tanh(qd_r / w) for the commanded acceleration u."""
         q, qd, model = obs["q"], obs["qd"], self.model
         self._acceleration = self.commanded_acceleration(obs)
-        friction = model.friction(q, qd, sign_velocity=obs["qd_ref"])
+        friction = model.friction(q, qd, sign_velocity=self.friction_sign_velocity(obs))
         return model.mass_matrix(q) @ self._acceleration + model.bias(q, qd) + friction
+
+    def friction_sign_velocity(self, obs: Observation) -> np.ndarray:
+        """Returns qd_r = qd_ref + (Kp / Kd) e, whose sign the Coulomb compensation takes."""
+        return obs["qd_ref"] + (self.kp / self.kd) * (obs["q_ref"] - obs["q"])
 
     def signals(self) -> dict[str, Any]:
         """Returns the commanded acceleration u, rad/s^2."""
@@ -80,6 +89,7 @@ class ComputedTorquePlus(ComputedTorque):
     """
 
     description: ClassVar[str] = "computed torque+ (computed torque minus C v, v a filtered error)"
+    gain_ranges: ClassVar[dict] = {"filter_rate": POSITIVE}  # the exact discretisation divides by lam
     filter_rate: float = 20.0
 
     @classmethod

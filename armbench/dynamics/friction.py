@@ -21,7 +21,8 @@ import numpy as np
 # friction is F sign(v) exactly, and the model's is within 0.5 % of it beyond 3 w = 0.009 rad/s. A sign
 # fed with a reference velocity crosses the zone 2 w wide in about 8 control periods at the default
 # sinusoid's reversals (0.74 rad/s^2): smooth for a 1 kHz loop. Measured on the PUMA sinusoid with computed
-# torque (6 s, seed 1): RMS error 2.3e-4 rad at w = 0.003, 2.9e-4 at 0.01, 5.0e-4 at 0.03.
+# torque (6 s, seed 1, Coulomb sign from the reference velocity): RMS error 2.3e-4 rad at w = 0.003, 2.9e-4 at
+# 0.01, 5.0e-4 at 0.03.
 DEFAULT_SIGN_WIDTH = 0.003
 
 
@@ -49,6 +50,8 @@ class JointFriction:
         self.viscous = np.array(viscous, dtype=float)
         self.coulomb = np.array(coulomb, dtype=float)
         self.width = float(width)
+        n = len(self.viscous)
+        self._diagonals = (np.arange(n), np.arange(n)), (np.arange(n), np.arange(n, 2 * n))
 
     def torque(self, v: np.ndarray, sign_velocity: np.ndarray | None = None) -> np.ndarray:
         """Returns f = D v + F tanh(s / w), shape (n,), N m (N): the torque friction opposes the motion with.
@@ -62,7 +65,10 @@ class JointFriction:
 
     def regressor(self, v: np.ndarray) -> np.ndarray:
         """Returns Y_f(v), shape (n, 2n), with Y_f(v) (D, F) = f(v): viscous columns first, then Coulomb."""
-        return np.hstack([np.diag(v), np.diag(smooth_sign(v, self.width))])
+        out = np.zeros((len(self.viscous), 2 * len(self.viscous)))
+        viscous, coulomb = self._diagonals
+        out[viscous], out[coulomb] = v, smooth_sign(v, self.width)
+        return out
 
     def parameters(self) -> np.ndarray:
         """Returns (D, F), shape (2n,)."""

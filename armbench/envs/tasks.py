@@ -16,6 +16,9 @@ from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
+from armbench import checks
+from armbench.checks import FINITE, NON_NEGATIVE, POSITIVE, Range
+from armbench.envs.redundancy import clp_reference, fit_distal_joints, olm_reference
 from armbench.envs.task_space import TaskSpace
 
 
@@ -55,19 +58,59 @@ def ramped_phase(t: np.ndarray, angular_rate: np.ndarray, ramp_time: float) -> t
     return phi, phi_dot, phi_ddot
 
 
-def _per_joint(value: Any, n: int, name: str) -> np.ndarray:
-    """Broadcasts a scalar or a length-n sequence to a float array of shape (n,)."""
-    array = np.asarray(value, dtype=float)
-    if array.ndim == 0:
-        return np.full(n, float(array))
-    if array.shape != (n,):
-        raise ValueError(f"task parameter {name!r} needs 1 or {n} values, got {array.tolist()}")
-    return array
+@dataclass(frozen=True)
+class Parameter:
+    """How a task parameter is checked: the interval of its values and how many values it takes.
+
+    Attributes:
+        valid: the interval every value must lie in.
+        unit: the values' unit, for error messages.
+        size: ``"one"`` (a number), ``"joints"`` (one value for every joint, or one per joint: an array of
+            shape (n,)), ``"coordinates"`` (likewise per task coordinate: shape (m,)), or an int k (exactly k
+            integers: a tuple).
+        optional: None is valid too (the task's own default applies).
+    """
+
+    valid: Range = FINITE
+    unit: str = ""
+    size: str | int = "one"
+    optional: bool = False
+
+    def check(self, value: Any, name: str, count: int | None) -> Any:
+        """Returns the value checked and converted; count is n or m for a per-joint or per-coordinate size.
+
+        Raises:
+            ValueError: naming the parameter, what it must be, and the value.
+        """
+        if value is None and self.optional:
+            return None
+        if self.size == "one":
+            return checks.number(value, name, self.valid, self.unit)
+        if isinstance(self.size, int):
+            try:
+                values = checks.numbers(value, name, self.valid, self.size, self.unit)
+            except ValueError:
+                values = None
+            if values is None or len(values) != self.size or not all(float(x).is_integer() for x in values):
+                raise ValueError(f"{name} must be {self.size} integers {self.valid} ({self.unit}), got {value!r}")
+            return tuple(int(x) for x in values)
+        return checks.numbers(value, name, self.valid, count, self.unit)
+
+
+def parameter_rules(cls: type) -> dict[str, Parameter]:
+    """Returns the rules of a task class's parameters, its own ``rules`` over those of its bases."""
+    rules: dict[str, Parameter] = {}
+    for base in reversed(cls.__mro__):
+        rules.update(base.__dict__.get("rules", {}))
+    return rules
 
 
 @dataclass
 class Task:
     """Base of every task: the start configuration and a reference sampled at given times.
+
+    Every parameter is checked on construction against its rule (``rules``, merged along the class
+    hierarchy by ``parameter_rules``): the right type, finite, in range, the right number of values.
 
     Attributes:
         home: start configuration of the robot, shape (n,), joint units.
@@ -76,8 +119,28 @@ class Task:
 
     name: ClassVar[str]
     description: ClassVar[str]
+    # True when the reference ends at a constant goal, so the response has overshoot, rise and settling times.
+    set_point: ClassVar[bool] = False
+    rules: ClassVar[dict[str, Parameter]] = {"duration": Parameter(POSITIVE, "s")}
     home: np.ndarray
     duration: float = 3.0
+
+    def __post_init__(self) -> None:
+        """Checks and converts every parameter by its rule (per-joint values become arrays of shape (n,)).
+
+        Raises:
+            ValueError: naming the first bad parameter, its valid values and its value.
+        """
+        for key, rule in parameter_rules(type(self)).items():
+            count = None
+            if rule.size == "joints":
+                count = len(self.home)
+            elif rule.size == "coordinates":
+                task_space = getattr(self, "task_space", None)
+                if task_space is None:
+                    raise ValueError(f"task {self.name!r} needs a Cartesian task space")
+                count = task_space.dimension
+            setattr(self, key, rule.check(getattr(self, key), f"task parameter {key!r} of {self.name!r}", count))
 
     @property
     def start(self) -> np.ndarray:
@@ -103,14 +166,12 @@ class _PointToPoint(Task):
         start: the start configuration, shape (n,) (None: home), e.g. the PUMA's qr for a qr -> qn move.
     """
 
+    rules: ClassVar[dict[str, Parameter]] = {
+        "offset": Parameter(FINITE, "joint units", "joints"),
+        "start_configuration": Parameter(FINITE, "joint units", "joints", optional=True),
+    }
     offset: Any = 0.2
     start_configuration: Any = None
-
-    def __post_init__(self) -> None:
-        n = len(self.home)
-        self.offset = _per_joint(self.offset, n, "offset")
-        if self.start_configuration is not None:
-            self.start_configuration = _per_joint(self.start_configuration, n, "start_configuration")
 
     @property
     def start(self) -> np.ndarray:
@@ -129,7 +190,7 @@ class SetPointStep(_PointToPoint):
 
     name: ClassVar[str] = "step"
     description: ClassVar[str] = "set-point step to home + offset at t = 0"
-
+    set_point: ClassVar[bool] = True
 
     def reference(self, t: np.ndarray) -> Reference:
         """Returns the constant goal home + offset with zero velocity and acceleration."""
@@ -143,15 +204,15 @@ class QuinticPointToPoint(_PointToPoint):
 
     name: ClassVar[str] = "quintic"
     description: ClassVar[str] = "rest-to-rest quintic polynomial from start to home + offset, then hold"
+    set_point: ClassVar[bool] = True
+    rules: ClassVar[dict[str, Parameter]] = {
+        "move_time": Parameter(POSITIVE, "s"),
+        "hold_time": Parameter(NON_NEGATIVE, "s"),
+        "duration": Parameter(POSITIVE, "s", optional=True),
+    }
     move_time: float = 2.0
     hold_time: float = 1.0
     duration: float | None = None  # None: move_time + hold_time
-
-    def __post_init__(self) -> None:
-        """Broadcasts offset and start_configuration per joint, then checks that move_time is positive."""
-        super().__post_init__()
-        if self.move_time <= 0:
-            raise ValueError(f"task parameter 'move_time' must be > 0 s, got {self.move_time}")
 
     @property
     def default_duration(self) -> float:
@@ -177,17 +238,15 @@ class JointSinusoid(Task):
 
     name: ClassVar[str] = "sinusoid"
     description: ClassVar[str] = "sinusoid per joint around home (distinct frequencies, smooth start)"
+    rules: ClassVar[dict[str, Parameter]] = {
+        "amplitude": Parameter(FINITE, "joint units", "joints"),
+        "frequency": Parameter(NON_NEGATIVE, "Hz", "joints"),
+        "ramp_time": Parameter(NON_NEGATIVE, "s"),
+    }
     amplitude: Any = 0.3
     frequency: Any = 0.5
     ramp_time: float = 0.5
     duration: float = 5.0
-
-    def __post_init__(self) -> None:
-        """Broadcasts amplitude and frequency to one value per joint."""
-        n = len(self.home)
-        self.amplitude = _per_joint(self.amplitude, n, "amplitude")
-        self.frequency = _per_joint(self.frequency, n, "frequency")
-
 
     def reference(self, t: np.ndarray) -> Reference:
         """Returns the sinusoid and its analytic derivatives."""
@@ -262,16 +321,30 @@ class CartesianCircle(CartesianPath):
 
     name: ClassVar[str] = "circle"
     description: ClassVar[str] = "task-space circle through the home pose (inverse kinematics)"
+    rules: ClassVar[dict[str, Parameter]] = {
+        "radius": Parameter(POSITIVE, "task units"),
+        "period": Parameter(POSITIVE, "s"),
+        "plane": Parameter(NON_NEGATIVE, "task coordinate indices", 2),
+        "ramp_time": Parameter(NON_NEGATIVE, "s"),
+    }
     radius: float = 0.05
     period: float = 2.0
     plane: Any = (0, 1)
     ramp_time: float = 0.5
     duration: float = 4.0
 
+    def __post_init__(self) -> None:
+        """Checks the parameters by their rules, then that the plane names two distinct task coordinates."""
+        super().__post_init__()
+        m = self.task_space.dimension
+        if self.plane[0] == self.plane[1] or max(self.plane) >= m:
+            raise ValueError(f"task parameter 'plane' of 'circle' must be two distinct task coordinate indices in "
+                             f"[0, {m - 1}] ({', '.join(self.task_space.coordinates)}), got {list(self.plane)}")
+
 
     def path(self, t: np.ndarray) -> np.ndarray:
         """Returns the circle: centre one radius behind home along the first plane axis."""
-        i, j = (int(axis) for axis in self.plane)
+        i, j = self.plane
         phi, _, _ = ramped_phase(t, 2 * np.pi / self.period, self.ramp_time)
         x = np.tile(self.home_pose, (len(t), 1))
         x[:, i] += self.radius * (np.cos(phi) - 1.0)
@@ -285,17 +358,20 @@ class CartesianLine(CartesianPath):
 
     name: ClassVar[str] = "line"
     description: ClassVar[str] = "task-space straight line from home and back (inverse kinematics)"
+    rules: ClassVar[dict[str, Parameter]] = {
+        "displacement": Parameter(FINITE, "task units", "coordinates"),
+        "period": Parameter(POSITIVE, "s"),
+        "ramp_time": Parameter(NON_NEGATIVE, "s"),
+    }
     displacement: Any = 0.1
     period: float = 2.0
     ramp_time: float = 0.5
     duration: float = 4.0
 
-
     def path(self, t: np.ndarray) -> np.ndarray:
         """Returns home + displacement (1 - cos phi) / 2 with the smoothly ramped phase phi."""
-        displacement = _per_joint(self.displacement, self.task_space.dimension, "displacement")
         phi, _, _ = ramped_phase(t, 2 * np.pi / self.period, self.ramp_time)
-        return self.home_pose + 0.5 * (1.0 - np.cos(phi))[:, None] * displacement
+        return self.home_pose + 0.5 * (1.0 - np.cos(phi))[:, None] * self.displacement
 
 
 @dataclass
@@ -307,17 +383,230 @@ class CartesianSetPoint(CartesianPath):
 
     name: ClassVar[str] = "pose_step"
     description: ClassVar[str] = "task-space set point: home pose + offset from t = 0 (inverse kinematics)"
+    set_point: ClassVar[bool] = True
+    rules: ClassVar[dict[str, Parameter]] = {"offset": Parameter(FINITE, "task units", "coordinates")}
     offset: Any = 0.02
 
     def path(self, t: np.ndarray) -> np.ndarray:
         """Returns the constant goal pose."""
-        offset = _per_joint(self.offset, self.task_space.dimension, "offset")
-        return np.tile(self.home_pose + offset, (len(t), 1))
+        return np.tile(self.home_pose + self.offset, (len(t), 1))
+
+
+# Margin past the last whole cycle of a redundancy-resolution task, s: the drift metrics sample the path at
+# the end of the last cycle, which must lie inside the episode whatever the control period.
+_CYCLE_MARGIN = 0.05
+
+
+@dataclass
+class RedundantCircle(Task):
+    """Base of the redundancy-resolution tasks: Duarte's repeated tool-point circle (2002, ch. 4).
+
+    The robot's planar chain (``TaskSpace.planar_subchain``) moves its tool point round a circle of radius
+    rho whose centre lies at distance r from the chain's base, in the direction ``centre_angle``; the rest
+    of the robot is held at home. The path starts at the circle's point farthest from the base, at rest; the
+    phase rate rises to omega0 over ``ramp_time`` (``ramped_phase``), after which the path repeats every
+    2 pi / |omega0|. Subclasses turn the path into joints.
+
+    Attributes:
+        centre_distance: r, m (Duarte's default case r = 1 m of a 3 m arm).
+        radius: rho, m; must be below r, so the circle does not go round the base.
+        angular_rate: omega0, rad/s (counter-clockwise when positive; Duarte: 3 rad/s).
+        centre_angle: direction of the centre seen from the base, from the plane's x axis, rad.
+        ramp_time: s.
+        cycles: whole cycles after the ramp; the default duration is ramp_time + cycles 2 pi / |omega0|
+            plus a 0.05 s margin.
+    """
+
+    centre_distance: float = 1.0
+    radius: float = 0.5
+    angular_rate: float = 3.0
+    centre_angle: float = 0.0
+    ramp_time: float = 0.5
+    cycles: int = 20
+    duration: float | None = None  # None: the whole cycles plus the ramp
+    task_space: TaskSpace = field(default=None, repr=False)  # type: ignore[assignment]
+    rules: ClassVar[dict[str, Parameter]] = {
+        "centre_distance": Parameter(POSITIVE, "m"),
+        "radius": Parameter(POSITIVE, "m"),
+        "angular_rate": Parameter(FINITE, "rad/s"),
+        "centre_angle": Parameter(FINITE, "rad"),
+        "ramp_time": Parameter(NON_NEGATIVE, "s"),
+        "cycles": Parameter(Range(1, 1e6), "cycles"),
+        "duration": Parameter(POSITIVE, "s", optional=True),
+    }
+
+    def __post_init__(self) -> None:
+        """Checks the parameters by their rules and the circle against the chain's reach; finds the start."""
+        super().__post_init__()
+        subchain = self.task_space.planar_subchain
+        chain = subchain.chain
+        if not 0 < self.radius < self.centre_distance:
+            raise ValueError(
+                f"task parameter 'radius' ({self.radius} m) must be positive and below 'centre_distance' "
+                f"({self.centre_distance} m): a circle round the chain's base turns joint 1 a full turn per cycle"
+            )
+        if self.centre_distance + self.radius >= chain.reach:
+            raise ValueError(
+                f"the circle reaches {self.centre_distance + self.radius} m from the base, beyond the chain's "
+                f"reach of {chain.reach:.6g} m (centre_distance + radius must be below it)"
+            )
+        if self.angular_rate == 0 or int(self.cycles) != self.cycles or self.cycles < 1:
+            raise ValueError(
+                f"angular_rate must be non-zero and cycles a positive integer, got {self.angular_rate}, {self.cycles}"
+            )
+        self._fit = fit_distal_joints(chain, self.centre_distance - self.radius, self.centre_distance + self.radius,
+                                      subchain.chain_angles(self.home), degree=self._fit_degree)  # fmt: skip
+        p, p_dot, p_ddot = self.path(np.zeros(1))
+        q_chain, _, _ = olm_reference(chain, self._fit, subchain.chain_angles(self.home)[0], p, p_dot, p_ddot)
+        self._start = subchain.robot_configurations(q_chain[0], self.home)
+
+    @property
+    def _fit_degree(self) -> int:
+        """Returns the degree of the distal joints' fit (the start configuration is the OLM's)."""
+        return 3
+
+    @property
+    def start(self) -> np.ndarray:
+        """Returns the robot at the path's first point, in the (fitted) maximum-manipulability configuration."""
+        return self._start
+
+    @property
+    def cycle_period(self) -> float:
+        """Returns the time the path takes to repeat after the ramp, 2 pi / |omega0|, s."""
+        return 2 * np.pi / abs(self.angular_rate)
+
+    @property
+    def cycle_start(self) -> float:
+        """Returns the first instant from which the path repeats every ``cycle_period``, s."""
+        return self.ramp_time
+
+    @property
+    def default_duration(self) -> float:
+        """Returns the duration if given, else the ramp plus the whole cycles plus a small margin, s."""
+        if self.duration is not None:
+            return self.duration
+        return self.ramp_time + self.cycles * self.cycle_period + _CYCLE_MARGIN
+
+    def manipulability(self, q: np.ndarray) -> np.ndarray:
+        """Returns the chain's mu = sqrt(det(J J^T)) at robot configurations q, shape (N,), m^2."""
+        return self.task_space.planar_subchain.manipulability(q)
+
+    def path(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Returns the tool point on the circle and its first two time derivatives, each shape (N, 2)."""
+        chain = self.task_space.planar_subchain.chain
+        phi, rate, acceleration = ramped_phase(np.asarray(t, dtype=float), self.angular_rate, self.ramp_time)
+        angle = phi + self.centre_angle
+        radial, tangent = np.c_[np.cos(angle), np.sin(angle)], np.c_[-np.sin(angle), np.cos(angle)]
+        centre = np.asarray(chain.base) + self.centre_distance * np.array(
+            [np.cos(self.centre_angle), np.sin(self.centre_angle)]
+        )
+        rho = self.radius
+        return (centre + rho * radial, rho * tangent * rate[:, None],
+                rho * (tangent * acceleration[:, None] - radial * rate[:, None] ** 2))  # fmt: skip
+
+    def _robot_reference(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> Reference:
+        """Returns the chain's reference embedded in the robot's joints (the others held at home)."""
+        subchain = self.task_space.planar_subchain
+        still = np.zeros_like(self.home)
+        return Reference(subchain.robot_configurations(q, self.home), subchain.robot_configurations(qd, still),
+                         subchain.robot_configurations(qdd, still))  # fmt: skip
+
+
+@dataclass
+class ClosedLoopPseudoinverseCircle(RedundantCircle):
+    """Duarte's CLP ("PMF"): q_dot = J# (p_dot + K e) integrated at the control period; it drifts per cycle.
+
+    The reference is integrated once over the requested instants, which must be evenly spaced (the env's
+    control instants): q_{k+1} = q_k + T qd_k, K = feedback_gain / T (``armbench.envs.redundancy``).
+
+    Attributes:
+        feedback_gain: K T, dimensionless in (0, 2); the default 1 removes the whole task-space error of the
+            linearised loop every period (K = 1000 1/s at T = 1 ms). Duarte gives no gain.
+    """
+
+    name: ClassVar[str] = "clp_circle"
+    description: ClassVar[str] = "Duarte's redundant-arm circle by closed-loop pseudoinverse (drifts per cycle)"
+    feedback_gain: float = 1.0
+    rules: ClassVar[dict[str, Parameter]] = {"feedback_gain": Parameter(Range(0, 2, low_open=True, high_open=True))}
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns the CLP reference at the evenly spaced times t (from t[0], the path's start)."""
+        t = np.asarray(t, dtype=float)
+        steps = np.diff(t)
+        if len(t) > 1 and (steps.min() <= 0 or np.ptp(steps) > 1e-9 * steps.max()):
+            raise ValueError("clp_circle integrates at the control period: its times must be evenly spaced, increasing")
+        period = float(steps[0]) if len(t) > 1 else 1.0
+        p, p_dot, _ = self.path(t)
+        chain = self.task_space.planar_subchain.chain
+        start = self.task_space.planar_subchain.chain_angles(self.start)
+        q, qd, qdd = _remembered(
+            ("clp", chain, start.tobytes(), p.tobytes(), p_dot.tobytes(), period, self.feedback_gain),
+            lambda: clp_reference(chain, start, p, p_dot, period, self.feedback_gain),
+        )
+        return self._robot_reference(q, qd, qdd)
+
+
+@dataclass
+class ManipulabilityOptimalCircle(RedundantCircle):
+    """Duarte's OLM ("MMA"): distal joints fitted to max-mu as polynomials of r, joints 1-2 by 2R IK; periodic.
+
+    The maximum-manipulability distal joints are computed over the circle's radial span [r - rho, r + rho],
+    on the branch of the robot's home, and fitted by least squares (``armbench.envs.redundancy``); q and its
+    derivatives are then exact functions of the path.
+
+    Attributes:
+        fit_degree: degree of the polynomials in r (Duarte's 3R and 5R fits are cubics).
+    """
+
+    name: ClassVar[str] = "olm_circle"
+    description: ClassVar[str] = "Duarte's redundant-arm circle by fitted max-manipulability joints (repeatable)"
+    fit_degree: int = 3
+    rules: ClassVar[dict[str, Parameter]] = {"fit_degree": Parameter(Range(1, 12), "polynomial degree")}
+
+    @property
+    def _fit_degree(self) -> int:
+        """Returns the requested degree of the fit, which must be a whole number."""
+        if not float(self.fit_degree).is_integer():
+            raise ValueError(f"task parameter 'fit_degree' of 'olm_circle' must be an integer, got {self.fit_degree!r}")
+        return int(self.fit_degree)
+
+    def reference(self, t: np.ndarray) -> Reference:
+        """Returns the OLM reference and its exact derivatives at times t."""
+        subchain = self.task_space.planar_subchain
+        q1_start = subchain.chain_angles(self.start)[0]
+        q, qd, qdd = olm_reference(subchain.chain, self._fit, q1_start, *self.path(t))
+        return self._robot_reference(q, qd, qdd)
+
+
+# The CLP references already integrated in this process: a benchmark runs the same one for every controller
+# and scenario.
+_REMEMBERED: OrderedDict[tuple, tuple[np.ndarray, ...]] = OrderedDict()
+
+
+def _remembered(key: tuple, compute) -> tuple[np.ndarray, ...]:
+    """Returns compute(), memoised on key (the newest few kept), as fresh copies."""
+    if key not in _REMEMBERED:
+        _REMEMBERED[key] = tuple(np.asarray(a) for a in compute())
+        if len(_REMEMBERED) > _SOLVED_PATHS_KEPT:
+            _REMEMBERED.popitem(last=False)
+    _REMEMBERED.move_to_end(key)
+    return tuple(a.copy() for a in _REMEMBERED[key])
+
+
+def task_is_supported(cls: type[Task], task_space: TaskSpace | None) -> bool:
+    """Returns True when a robot with this task space can run tasks of class cls.
+
+    Cartesian paths need a task space; the redundancy-resolution tasks need its planar chain.
+    """
+    if issubclass(cls, RedundantCircle):
+        return task_space is not None and task_space.planar_subchain is not None
+    return task_space is not None or not issubclass(cls, CartesianPath)
 
 
 TASKS: dict[str, type[Task]] = {
     cls.name: cls
-    for cls in (SetPointStep, QuinticPointToPoint, JointSinusoid, CartesianSetPoint, CartesianCircle, CartesianLine)
+    for cls in (SetPointStep, QuinticPointToPoint, JointSinusoid, CartesianSetPoint, CartesianCircle, CartesianLine,
+                ClosedLoopPseudoinverseCircle, ManipulabilityOptimalCircle)
 }
 
 
@@ -343,18 +632,24 @@ def make_task(
         params: the user's overrides.
 
     Raises:
-        ValueError: for an unknown task or parameter (the message lists the valid ones), or a Cartesian
-            task on a robot without a task space.
+        ValueError: for an unknown task or parameter (the message lists the valid ones), a parameter of the
+            wrong type or out of its range (the message names it and its valid values), a Cartesian task
+            on a robot without a task space, or a redundancy-resolution task on one without a planar chain.
     """
-    if name not in TASKS:
+    if not isinstance(name, str) or name not in TASKS:
         raise ValueError(f"unknown task {name!r}; valid tasks: {', '.join(sorted(TASKS))}")
     cls = TASKS[name]
-    merged = {**(defaults or {}), **(params or {})}
+    merged = {**checks.table(defaults or {}, "task defaults"), **checks.table(params or {}, "task parameters")}
     valid = task_parameters(cls)
     unknown = sorted(set(merged) - set(valid))
     if unknown:
         raise ValueError(f"unknown parameter(s) {unknown} for task {name!r}; valid parameters: {valid}")
     home = np.asarray(home, dtype=float).copy()
+    if issubclass(cls, RedundantCircle):
+        if not task_is_supported(cls, task_space):
+            raise ValueError(f"task {name!r} needs a planar revolute chain (TaskSpace.planar_subchain), which "
+                             "this robot does not have")  # fmt: skip
+        return cls(home=home, task_space=task_space, **merged)
     if issubclass(cls, CartesianPath):
         if task_space is None:
             raise ValueError(f"task {name!r} needs a Cartesian task space, which this robot does not have")
