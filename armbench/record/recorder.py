@@ -141,7 +141,7 @@ class Recorder:
 
         self._file = open(self.path, "wb")  # closed by close()
         self._writer = McapWriter(self._file, chunk_size=chunk_size, compression=compression,
-                                  library=f"{library}; {LIBRARY_IDENTIFIER}")
+                                  library=f"{library}; {LIBRARY_IDENTIFIER}", enable_data_crcs=True)
         self._write_run_records(run_metadata, model_xml.encode(), config_bytes, attachments)
         self._state_ch = self._channel(schemas.TOPIC_STATE, schemas.joint_state_schema())
         self._ref_ch = self._channel(schemas.TOPIC_REFERENCE, schemas.reference_schema())

@@ -3,8 +3,8 @@
 The mcap library's ``Writer.add_message`` builds a record object and writes it field by field through
 a ``BytesIO`` (about 7 µs per message on the development machine, and a control step logs four). This
 writer produces the same bytes as ``mcap.writer.Writer`` with its default options (every index,
-statistics, summary offsets, chunk and summary CRCs, no data-section CRC), as a test checks byte for
-byte, but appends a message to the open chunk with one ``struct.pack`` and its message index entry
+statistics, summary offsets, chunk and summary CRCs, no data-section CRC unless ``enable_data_crcs``
+asks for it, as the library's option of that name), as a test checks byte for byte, but appends a message to the open chunk with one ``struct.pack`` and its message index entry
 with another; a channel's entries are already the body of its message index record when the chunk is
 written. Messages, chunks, message indexes and attachments are packed here (the library copies an
 attachment's data three times); the other records are written by the mcap library's record classes.
@@ -57,6 +57,41 @@ _INDEX_ENTRY = struct.Struct("<QQ")
 _CHUNK = struct.Struct("<BQQQQI")
 
 
+_CRC_POLYNOMIAL = 0xEDB88320  # CRC-32 (zlib's, MCAP's), reflected
+
+
+def _multiply_mod_p(a: int, b: int) -> int:
+    """Returns a(x) b(x) modulo the CRC-32 polynomial (zlib's multmodp; reflected bit order)."""
+    m, product = 1 << 31, 0
+    while a:
+        if a & m:
+            product ^= b
+            a ^= m
+        m >>= 1
+        b = (b >> 1) ^ _CRC_POLYNOMIAL if b & 1 else b >> 1
+    return product
+
+
+_X_POW_2N = [1 << 30]  # x^(2^n) modulo the polynomial, n = 0..31
+for _ in range(31):
+    _X_POW_2N.append(_multiply_mod_p(_X_POW_2N[-1], _X_POW_2N[-1]))
+
+
+def crc32_combine(crc1: int, crc2: int, length2: int) -> int:
+    """Returns the CRC-32 of A + B from crc1 = crc32(A), crc2 = crc32(B) and len(B) (zlib's crc32_combine).
+
+    Python's zlib lacks it; it spares a second pass over a large attachment for the data-section CRC
+    (tens of µs, against about 2 ms per 5 MB for ``zlib.crc32`` on the development machine).
+    """
+    p, k = 1 << 31, 3  # x^0; 2^3 = 8 bits per byte
+    while length2:
+        if length2 & 1:
+            p = _multiply_mod_p(_X_POW_2N[k & 31], p)
+        length2 >>= 1
+        k += 1
+    return _multiply_mod_p(p, crc1) ^ crc2
+
+
 def _string(text: str) -> bytes:
     """Returns an MCAP string: its UTF-8 length (uint32) and bytes."""
     data = text.encode()
@@ -72,13 +107,15 @@ class McapWriter:
         compression: ``"zstd"`` or ``""`` (none).
         library: the writing library, stored in the header.
         profile: the MCAP profile, stored in the header.
+        enable_data_crcs: store the CRC-32 of the data section in the data end record (as the mcap
+            library's option of that name; it costs one ``zlib.crc32`` pass over the compressed chunks).
 
     Raises:
         ValueError: for an unknown compression or a non-positive chunk_size.
     """
 
     def __init__(self, stream: BinaryIO, *, chunk_size: int, compression: str = "zstd", library: str,
-                 profile: str = ""):  # fmt: skip
+                 profile: str = "", enable_data_crcs: bool = False):  # fmt: skip
         """Checks the options and writes the magic and the header."""
         if compression not in COMPRESSIONS:
             raise ValueError(f"compression must be one of {COMPRESSIONS}, got {compression!r}")
@@ -89,6 +126,8 @@ class McapWriter:
         self._compression = compression
         self._compressor = zstandard.ZstdCompressor(level=ZSTD_LEVEL) if compression else None
         self._position = 0
+        # CRC-32 of the data section so far (magic to data end), or None when not kept
+        self._data_crc: int | None = 0 if enable_data_crcs else None
         self._schemas: list[Schema] = []
         self._channels: list[Channel] = []
         self._attachment_indexes: list[AttachmentIndex] = []
@@ -106,9 +145,15 @@ class McapWriter:
         # order of each channel's first message (mcap's order)
         self._index: dict[int, bytearray] = {}
 
-    def _write(self, data: bytes) -> None:
+    def _write(self, data: bytes, crc: int | None = None) -> None:
+        """Writes data (whose CRC-32 is crc, if known) and counts it into the data-section CRC."""
         self._stream.write(data)
         self._position += len(data)
+        if self._data_crc is not None:
+            if crc is None:
+                self._data_crc = zlib.crc32(data, self._data_crc)
+            else:
+                self._data_crc = crc32_combine(self._data_crc, crc, len(data))
 
     def _write_records(self, *records) -> int:
         """Writes records (mcap.records objects) to the stream; returns their length in bytes."""
@@ -127,8 +172,9 @@ class McapWriter:
                   + struct.pack("<Q", len(data)))  # fmt: skip
         length = 9 + len(fields) + len(data) + 4
         self._write(struct.pack("<BQ", Opcode.ATTACHMENT, length - 9) + fields)
-        self._write(data)
-        self._write(struct.pack("<I", zlib.crc32(data, zlib.crc32(fields))))
+        data_crc = zlib.crc32(data)  # the data's only pass: both CRCs that cover it are combined from this one
+        self._write(data, data_crc)
+        self._write(struct.pack("<I", crc32_combine(zlib.crc32(fields), data_crc, len(data))))
         self._attachment_indexes.append(AttachmentIndex(
             offset=offset, length=length, log_time=log_time, create_time=create_time, data_size=len(data), name=name,
             media_type=media_type,
@@ -221,7 +267,8 @@ class McapWriter:
         """
         if self._index:
             self._write_chunk()
-        self._write_records(DataEnd(0))  # no data-section CRC, as the mcap library by default
+        self._write_records(DataEnd(self._data_crc or 0))  # 0: not kept (the mcap library's default)
+        self._data_crc = None  # the summary is not part of the data section
         summary_start = self._position
         groups = [
             (Opcode.SCHEMA, self._schemas),

@@ -229,7 +229,7 @@ def test_duplicate_attachments_and_bad_metadata_are_errors(tmp_path, log_bytes):
 
 
 def _fix_crcs(raw: bytes) -> bytes:
-    """Returns raw with every attachment CRC recomputed (after an edit of the same length)."""
+    """Returns raw with every attachment CRC and the data-section CRC recomputed (after an edit of the same length)."""
     import zlib
 
     out = bytearray(raw)
@@ -237,6 +237,8 @@ def _fix_crcs(raw: bytes) -> bytes:
         if opcode == 0x09:
             body = bytes(out[pos + 9:pos + 9 + length - 4])
             struct.pack_into("<I", out, pos + 9 + length - 4, zlib.crc32(body))
+        if opcode == 0x0F:  # data end: the CRC of every byte before it
+            struct.pack_into("<I", out, pos + 9, zlib.crc32(bytes(out[:pos])))
     return bytes(out)
 
 
@@ -247,5 +249,5 @@ def test_bad_outcome_records_are_errors(tmp_path):
     for old, new, match in [(b"completed", b"completeX", "has status"), (b"\x02\x00\x00\x0020", b"\x02\x00\x00\x002x",
                                                                            "not a count")]:
         assert old in raw
-        _, error, _ = _read(tmp_path, raw.replace(old, new))
+        _, error, _ = _read(tmp_path, _fix_crcs(raw.replace(old, new)))  # past the data-section CRC
         assert error is not None and match in str(error), (match, error)

@@ -3,6 +3,7 @@
 import io
 import random
 import shutil
+import zlib
 
 import pytest
 from mcap.reader import make_reader
@@ -10,8 +11,9 @@ from mcap.records import Chunk, Message
 from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import CompressionType, Writer
 
+from armbench.record.errors import LogReadError
 from armbench.record.scan import scan_mcap
-from armbench.record.writer import McapWriter
+from armbench.record.writer import McapWriter, crc32_combine
 
 
 def _script(writer, add_message, add_messages):
@@ -48,9 +50,9 @@ def _script(writer, add_message, add_messages):
     return written
 
 
-def _mcap_library_file(chunk_size: int, compression: CompressionType) -> bytes:
+def _mcap_library_file(chunk_size: int, compression: CompressionType, enable_data_crcs: bool = False) -> bytes:
     stream = io.BytesIO()
-    writer = Writer(stream, chunk_size=chunk_size, compression=compression)
+    writer = Writer(stream, chunk_size=chunk_size, compression=compression, enable_data_crcs=enable_data_crcs)
     writer.start(library="test")
 
     def add_messages(log_time, group):
@@ -61,22 +63,24 @@ def _mcap_library_file(chunk_size: int, compression: CompressionType) -> bytes:
     return stream.getvalue()
 
 
-def test_uncompressed_files_are_byte_identical_to_the_mcap_library_writer():
+@pytest.mark.parametrize("enable_data_crcs", [False, True])
+def test_uncompressed_files_are_byte_identical_to_the_mcap_library_writer(enable_data_crcs):
     """Every record, index, statistic, offset and CRC matches mcap's Writer byte for byte.
 
     With many chunks of 4 KiB, messages on three channels (one registered mid-stream), attachments and
     metadata before and after. A group of messages closes the chunk only after its last message, so the
-    groups are written one message at a time here, where the two writers close chunks alike.
+    groups are written one message at a time here, where the two writers close chunks alike. With the
+    data-section CRC too (the recorder's setting), which the library computes over every byte it writes.
     """
     stream = io.BytesIO()
-    ours = McapWriter(stream, chunk_size=4096, compression="", library="test")
+    ours = McapWriter(stream, chunk_size=4096, compression="", library="test", enable_data_crcs=enable_data_crcs)
 
     def one_by_one(log_time, group):
         for channel, data in group:
             ours.add_message(channel, log_time, data)
 
     _script(ours, ours.add_message, one_by_one)
-    expected = _mcap_library_file(4096, CompressionType.NONE)
+    expected = _mcap_library_file(4096, CompressionType.NONE, enable_data_crcs)
     assert len(stream.getvalue()) == len(expected)
     assert stream.getvalue() == expected
 
@@ -142,3 +146,27 @@ def test_invalid_options_are_rejected_with_the_valid_choices(kwargs, message):
     """Invalid options are rejected with the valid choices."""
     with pytest.raises(ValueError, match=message):
         McapWriter(io.BytesIO(), **{"chunk_size": 1024, "library": "test", **kwargs})
+
+
+@pytest.mark.parametrize(("first", "second"), [(0, 0), (0, 9), (9, 0), (1, 1), (37, 1000), (5, 70_000)])
+def test_crc32_combine_gives_zlib_s_crc_of_the_concatenation(first, second):
+    """crc32_combine(crc32(A), crc32(B), len(B)) == crc32(A + B), for empty and long parts alike."""
+    rng = random.Random(first * 100_003 + second)
+    a, b = rng.randbytes(first), rng.randbytes(second)
+    assert crc32_combine(zlib.crc32(a), zlib.crc32(b), len(b)) == zlib.crc32(a + b)
+
+
+def test_a_changed_byte_no_record_crc_covers_fails_the_data_section_crc(tmp_path):
+    """With enable_data_crcs, damage that every record still parses through is caught: here, the header's library."""
+    path = tmp_path / "crc.mcap"
+    with open(path, "wb") as f:
+        writer = McapWriter(f, chunk_size=4096, library="test", enable_data_crcs=True)
+        _script(writer, writer.add_message, writer.add_messages)
+    scan_mcap(path)  # intact: reads
+    raw = bytearray(path.read_bytes())
+    library = 8 + 9 + 4 + 4  # magic, header opcode and length, empty profile, the library's length
+    assert raw[library:library + 4] == b"test"
+    raw[library + 3] = ord("x")
+    (tmp_path / "bad.mcap").write_bytes(bytes(raw))
+    with pytest.raises(LogReadError, match="data section CRC mismatch"):
+        scan_mcap(tmp_path / "bad.mcap")
