@@ -1,13 +1,14 @@
 """McapWriter: the mcap library's chunked file layout, without its per-message Python cost.
 
-The mcap library's ``Writer.add_message`` builds a record object and writes it field by field through
-a ``BytesIO`` (about 7 µs per message on the development machine, and a control step logs four). This
+The mcap library's ``Writer.add_message`` builds a record object and writes it field by field through a
+``BytesIO`` (about 7 µs per message on the development machine, and a control step logs four). This
 writer produces the same bytes as ``mcap.writer.Writer`` with its default options (every index,
 statistics, summary offsets, chunk and summary CRCs, no data-section CRC unless ``enable_data_crcs``
-asks for it, as the library's option of that name), as a test checks byte for byte, but appends a message to the open chunk with one ``struct.pack`` and its message index entry
-with another; a channel's entries are already the body of its message index record when the chunk is
-written. Messages, chunks, message indexes and attachments are packed here (the library copies an
-attachment's data three times); the other records are written by the mcap library's record classes.
+asks for it, as the library's option of that name), as a test checks byte for byte, but appends a
+message to the open chunk with one ``struct.pack`` and its message index entry with another; a channel's
+entries are already the body of its message index record when the chunk is written. Messages, chunks,
+message indexes and attachments are packed here (the library copies an attachment's data three times);
+the other records are written by the mcap library's record classes.
 
 Differences from ``mcap.writer.Writer``: the header is written by the constructor; zstd chunks are
 compressed at level 1 by one reused compressor (the library calls ``zstandard.compress`` at level 3;
