@@ -28,7 +28,11 @@ Cost: ``log_step`` runs once per control step, so it is written for speed (measu
   ``repr``. The four messages of a step are then checked at once against their skeleton, the JSON text
   with every number byte deleted, which is fixed for a run (see :mod:`armbench.record.packing`): a
   NaN, an infinity, a boolean, a wrong length or shape changes it, and then the step is encoded again
-  by the checked path, which converts and checks every value and raises the errors below;
+  by the checked path, which converts and checks every value and raises the errors below. That path
+  is about three times slower, and never silent: the steps that took it are counted
+  (:attr:`Recorder.checked_steps`) and the count is written as ``checked_steps`` in the
+  ``armbench.outcome`` metadata, so a run whose values keep missing the fast path (lists instead of
+  arrays, a diverged state full of NaN) shows it;
 - writing: :class:`~armbench.record.writer.McapWriter` appends a step's messages to the open chunk
   with one ``struct.pack`` each (the mcap library's ``Writer`` spends about 7 µs per message) and
   compresses a full chunk with zstd level 1 (faster than the library's level 3, and smaller here);
@@ -137,6 +141,7 @@ class Recorder:
         self._kin = mujoco.MjData(model)
         self._last_state = b""
         self._steps = 0
+        self._checked_steps = 0
         self._closed = False
 
         self._file = open(self.path, "wb")  # closed by close()
@@ -268,6 +273,7 @@ class Recorder:
         except Exception:  # noqa: BLE001 - the checked path below raises the proper error, if any
             fast = False
         if not fast:  # every message is encoded (every value checked) before the first is written
+            self._checked_steps += 1
             messages = (
                 self._state.encode(t, {"q": q, "qd": qd, "tau": tau, "qpos": qpos, "qvel": qvel}),
                 self._ref.encode(t, {"q_ref": q_ref, "qd_ref": qd_ref, "qdd_ref": qdd_ref}),
@@ -318,7 +324,7 @@ class Recorder:
             return
         if status not in STATUSES:
             raise ValueError(f"status must be one of {STATUSES}, got {status!r}")
-        outcome = {"status": status, "steps": str(self._steps)}
+        outcome = {"status": status, "steps": str(self._steps), "checked_steps": str(self._checked_steps)}
         if error is not None:
             outcome["error"] = str(error)
         for key, value in (summary or {}).items():
@@ -343,3 +349,8 @@ class Recorder:
     def steps(self) -> int:
         """Returns the number of steps logged so far."""
         return self._steps
+
+    @property
+    def checked_steps(self) -> int:
+        """Returns how many steps took the checked path so far (written at close; see the module doc)."""
+        return self._checked_steps

@@ -227,8 +227,8 @@ def test_non_finite_body_poses_are_not_drawn(tmp_path, model):
     assert np.isnan(log.topics["/armbench/state"]["qpos"][1, 1])  # the NaN is kept there
 
 
-def _log_steps(path, model, steps, as_lists: bool) -> None:
-    """Logs scripted steps from float64 arrays, or from the same values as Python lists."""
+def _log_steps(path, model, steps, as_lists: bool) -> int:
+    """Logs scripted steps from float64 arrays, or from the same values as Python lists; returns checked_steps."""
     convert = (lambda v: v.tolist() if isinstance(v, np.ndarray) else v) if as_lists else (lambda v: v)
     data = mujoco.MjData(model)
     with Recorder(path, model, model_xml=MODEL_XML, config=CONFIG, metadata=METADATA, tf_period=0.005) as rec:
@@ -238,6 +238,7 @@ def _log_steps(path, model, steps, as_lists: bool) -> None:
                          q_ref=convert(q + 1), qd_ref=convert(q - 1), qdd_ref=convert(q / 3),
                          signals={k: convert(v) for k, v in signals.items()},
                          plant={k: convert(v) for k, v in plant.items()})  # fmt: skip
+    return rec.checked_steps
 
 
 def test_float_arrays_take_the_fast_path_and_log_what_the_checked_path_logs(tmp_path, model, monkeypatch):
@@ -257,11 +258,14 @@ def test_float_arrays_take_the_fast_path_and_log_what_the_checked_path_logs(tmp_
     checked = []
     monkeypatch.setattr(FlatMessage, "encode", lambda self, t, values, _encode=FlatMessage.encode: (
         checked.append(self.topic) or _encode(self, t, values)))
-    _log_steps(tmp_path / "fast.mcap", model, steps, as_lists=False)
+    assert _log_steps(tmp_path / "fast.mcap", model, steps, as_lists=False) == 1
     assert len(checked) == 4  # step 30 only
-    _log_steps(tmp_path / "checked.mcap", model, steps, as_lists=True)
+    assert _log_steps(tmp_path / "checked.mcap", model, steps, as_lists=True) == 60
     assert len(checked) == 4 + 4 * 60
     fast, slow = read_log(tmp_path / "fast.mcap"), read_log(tmp_path / "checked.mcap")
+    # the fallback is not silent: each log says how many of its steps took it
+    assert fast.metadata["armbench.outcome"]["checked_steps"] == "1"
+    assert slow.metadata["armbench.outcome"]["checked_steps"] == "60"
     assert np.isnan(fast.topics["/armbench/state"]["q"][30, 0])
     assert fast.topics["/armbench/controller"]["act_time"][30] == -np.inf
     for topic in (*ARMBENCH_TOPICS, "/tf"):
