@@ -8,7 +8,8 @@ Per robot, in µs per control step (``frame_skip`` physics steps) and as a ratio
 - ``env.step+<law>``: ``env.step(law.act(obs))`` for every registered law, on the sinusoid;
 - ``loop``: ``ClosedLoop.run`` with ``pd_gravity`` on the sinusoid (the episode loop with its history);
 - ``episode`` and ``episode+log``: ``run_episode`` as ``armbench run`` calls it (env and controller built,
-  the loop, the metrics), without and with the MCAP log.
+  the loop, the metrics), without and with the MCAP log; their ratio is the cost of logging (issue 12's target:
+  at most 1.15), reported with the µs it adds per step (per-episode costs such as the attached models included).
 
 References: Gymnasium's ``Reacher-v5`` (``env.step`` against its own bare loop), and the throughput of a small
 fixed suite (``SUITE_ROBOTS`` x ``SUITE_LAWS`` on the sinusoid) through ``run_episodes`` at 1 and 2 jobs,
@@ -209,9 +210,14 @@ def as_report(results: dict[str, Any]) -> dict[str, Any]:
         per_step = {name: {"us": value * 1e6, "ratio": value / base} for name, value in entry["seconds"].items()}
         return {"frame_skip": entry["frame_skip"], "figures": per_step}
 
+    def robot_figures(entry: dict[str, Any]) -> dict[str, Any]:
+        seconds = entry["seconds"]
+        logged, plain = seconds["episode+log"], seconds["episode"]
+        return {**figures(entry), "logging": {"us": (logged - plain) * 1e6, "ratio": logged / plain}}
+
     return {
         **{key: results[key] for key in ("steps", "repeats", "machine", "suite")},
-        "robots": {robot: figures(entry) for robot, entry in results["robots"].items()},
+        "robots": {robot: robot_figures(entry) for robot, entry in results["robots"].items()},
         "reacher": figures(results["reacher"]),
     }
 
@@ -227,6 +233,10 @@ def format_report(results: dict[str, Any]) -> str:
         lines.append(f"{robot} (frame_skip {entry['frame_skip']}):")
         for name, figure in entry["figures"].items():
             lines.append(f"  {name:<34} {figure['us']:9.1f}  ({figure['ratio']:.2f}x)")
+        if "logging" in entry:
+            logging = entry["logging"]
+            lines.append(f"  {'logging: episode+log / episode':<34} {logging['ratio']:9.3f}  "
+                         f"(+{logging['us']:.1f} µs per step)")  # fmt: skip
     suite = report["suite"]
     rates = ", ".join(f"--jobs {jobs}: {rate:.2f}" for jobs, rate in suite["episodes_per_second"].items())
     lines.append(f"suite throughput ({suite['episodes']} episodes of {suite['steps']} steps), episodes/s: {rates}")

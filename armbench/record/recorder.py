@@ -20,8 +20,8 @@ the first message is flushed to disk in ``__init__``.
 
 Log time and publish time of every message are the simulation time ``mjData.time`` in ns.
 
-Cost: ``log_step`` runs once per control step, so it is written for speed (measured by
-``python -m armbench.benchmarks.logging_cost``; the figures are in its docstring):
+Cost: ``log_step`` runs once per control step, so it is written for speed (measured by ``armbench
+perf``: episode with and without the log; the figures are in the README's performance section):
 
 - encoding: each per-step message is built from ``ndarray.tolist()`` and encoded by orjson, which
   writes every float64 exactly (the shortest text that parses back to it) about 50 times faster than

@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from armbench.benchmarks.perf import SUITE_JOBS
 from armbench.cli import build_parser, main
 from armbench.controllers import controller_names
@@ -19,6 +21,9 @@ def test_perf_json_has_every_figure_for_the_robot_the_references_and_the_suite(c
     for figure in [*figures.values(), *report["reacher"]["figures"].values()]:
         assert figure["us"] > 0 and figure["ratio"] > 0
     assert figures["mj_step"]["ratio"] == 1.0
+    logging = report["robots"]["planar_2r"]["logging"]  # what the MCAP log adds to the episode
+    assert logging["ratio"] == pytest.approx(figures["episode+log"]["us"] / figures["episode"]["us"], rel=1e-12)
+    assert logging["us"] == pytest.approx(figures["episode+log"]["us"] - figures["episode"]["us"], rel=1e-9)
     rates = report["suite"]["episodes_per_second"]
     assert set(rates) == {str(jobs) for jobs in SUITE_JOBS} and all(rate > 0 for rate in rates.values())
     assert report["steps"] == 5 and report["machine"]["cpus"] >= 1
