@@ -179,9 +179,10 @@ class LiveStream:
                 time.sleep(0.01)
         listener.take_scene_request()  # the scene goes out now anyway
 
-    def _publish(self, topic: str, message: dict[str, Any] | str, t_ns: int) -> None:
-        text = message if isinstance(message, str) else dumps(message)
-        self._channels[topic].log(text.encode(), log_time=t_ns)
+    def _publish(self, topic: str, message: dict[str, Any] | bytes, t_ns: int) -> None:
+        # bytes: already encoded (the /tf encoder's UTF-8 JSON)
+        data = message if isinstance(message, bytes) else dumps(message).encode()
+        self._channels[topic].log(data, log_time=t_ns)
 
     def log_step(
         self,
