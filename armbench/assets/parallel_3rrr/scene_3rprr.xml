@@ -11,8 +11,9 @@
   </visual>
 
   <asset>
-    <texture name="skybox" type="skybox" builtin="gradient" rgb1="0.3 0.5 0.7" rgb2="0 0 0" width="512"
-      height="3072"/>
+    <!-- A gradient needs few texels; 512x3072 put 4.7 MB into every compiled model (and every log). -->
+    <texture name="skybox" type="skybox" builtin="gradient" rgb1="0.3 0.5 0.7" rgb2="0 0 0" width="64"
+      height="384"/>
     <texture name="floor" type="2d" builtin="checker" mark="edge" rgb1="0.2 0.3 0.4" rgb2="0.1 0.2 0.3"
       markrgb="0.8 0.8 0.8" width="300" height="300"/>
     <material name="floor" texture="floor" texuniform="true" texrepeat="5 5" reflectance="0.2"/>
