@@ -185,14 +185,20 @@ def view(config: RunConfig, launch: Callable[..., Any] | None = None, report: Ca
         report: where status lines go.
 
     Raises:
-        NoDisplayError: when no window can be opened (checked before anything is built).
+        ValueError: for a bad robot, law, task, scenario, gain or task parameter (the episode is built first,
+            so a wrong input is reported as such, with or without a display).
+        NoDisplayError: when no window can be opened.
     """
+    session = ViewerSession(config, report)
     if launch is None:
-        check_display()
+        try:
+            check_display()
+        except NoDisplayError:
+            session.close()
+            raise
         import mujoco.viewer
 
         launch = mujoco.viewer.launch_passive
-    session = ViewerSession(config, report)
     threads_before = set(threading.enumerate())
     handle = launch(session.env.model, session.env.data, key_callback=session.key, show_left_ui=True,
                     show_right_ui=False)  # fmt: skip

@@ -131,6 +131,15 @@ def test_view_without_a_display_says_so_in_one_line():
     assert result.stderr.count("\n") == 1 and "needs a display" in result.stderr and "xvfb-run" in result.stderr
 
 
+def test_view_names_a_wrong_input_before_it_looks_for_a_display():
+    """A misspelt robot is the error to report, display or not (the episode is built before the window)."""
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    result = subprocess.run([sys.executable, "-m", "armbench.cli", "view", "puma", "-c", "pd"],
+                            capture_output=True, text=True, timeout=60, env=env)  # fmt: skip
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "unknown robot 'puma'" in result.stderr
+
+
 def _read_xwd(path) -> np.ndarray:
     """Returns the RGB image (H, W, 3) of an XWD file with 32 bits per pixel (Xvfb's -fbdir screen)."""
     raw = path.read_bytes()
