@@ -57,11 +57,18 @@ class RobotModel:
             self.model.dof_damping[self._dof_index], self.model.dof_frictionloss[self._dof_index], friction_sign_width
         )
         self._cached_q: list[float] | None = None  # a list: comparing lists costs less than np.array_equal
+        # Views of the MjData arrays written at every query (each attribute access builds a new numpy view).
+        self._qpos, self._qvel = self.data.qpos, self.data.qvel
+        # The joints in MuJoCo's own order (the usual case): a slice assignment then costs less than a scatter.
+        self._in_model_order = np.array_equal(self._qpos_index, np.arange(self.model.nq))
         self._mass_matrix = np.zeros((self.model.nv, self.model.nv))
         self._mass_valid = self._gravity_valid = self._jacobians_valid = False
-        self._gravity = np.zeros(self.model.nv)
+        self._gravity = np.zeros(self.model.nv)  # MuJoCo's full gravity vector at the cached q
         self._zero_velocity = np.zeros(self.model.nv)
         self._rne_result = np.zeros(self.model.nv)
+        # True while data.qvel is zero and the velocity stage (cvel, cdof_dot) was computed from it: at zero
+        # velocity that stage is zero whatever q is, so gravity at a new q needs no mj_comVel.
+        self._at_rest = False
         # Bodies that move with the joints (weldid 0 = rigidly attached to the world).
         self._bodies = np.flatnonzero(self.model.body_weldid != 0)
         nb, nv = len(self._bodies), self.model.nv
@@ -111,7 +118,10 @@ class RobotModel:
         if key == self._cached_q:
             return
         data = self.data
-        data.qpos[self._qpos_index] = q
+        if self._in_model_order:
+            self._qpos[:] = q
+        else:
+            self._qpos[self._qpos_index] = q
         mujoco.mj_kinematics(self.model, data)
         mujoco.mj_comPos(self.model, data)
         self._cached_q = key
@@ -129,6 +139,7 @@ class RobotModel:
         """
         self._cached_q = None if qpos is None else qpos[self._qpos_index].tolist()
         self._mass_valid = self._gravity_valid = self._jacobians_valid = False
+        self._at_rest = False  # the caller may have changed the velocities too
 
     def _mass(self) -> np.ndarray:
         """Returns the full M at the cached q (composite rigid bodies once per q), shape (nv, nv)."""
@@ -139,17 +150,22 @@ class RobotModel:
         return self._mass_matrix
 
     def _gravity_torque(self) -> np.ndarray:
-        """Returns the gravity torque of the controlled joints at the cached q (once per q), shape (n,)."""
+        """Returns the gravity torque of the controlled joints at the cached q (once per q), shape (n,) (new)."""
         if not self._gravity_valid:
-            self._gravity = self._velocity_product(self._zero_velocity)
+            if not self._at_rest:
+                self._qvel[:] = 0.0
+                mujoco.mj_comVel(self.model, self.data)
+                self._at_rest = True
+            mujoco.mj_rne(self.model, self.data, 0, self._gravity)
             self._gravity_valid = True
-        return self._gravity
+        return self._gravity[self._dof_index]  # fancy indexing copies
 
     def _velocity_product(self, qvel: np.ndarray) -> np.ndarray:
         """Returns MuJoCo's bias c(q, qvel) + g(q) (RNE with zero acceleration) at the cached q."""
         data = self.data
-        data.qvel[self._dof_index] = qvel
+        self._qvel[self._dof_index] = qvel
         mujoco.mj_comVel(self.model, data)
+        self._at_rest = False
         mujoco.mj_rne(self.model, data, 0, self._rne_result)
         return self._rne_result[self._dof_index]  # fancy indexing copies
 
@@ -165,7 +181,7 @@ class RobotModel:
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """Returns the gravity torque g(q), shape (n,): the torque that holds the robot still at q."""
         self._at(q)
-        return self._gravity_torque().copy()
+        return self._gravity_torque()
 
     def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """Returns C(q, qd) qd + g(q), shape (n,): the torque for zero acceleration at (q, qd)."""
@@ -284,8 +300,9 @@ class RobotModel:
 
     def _velocity_bias(self, qvel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Returns (dJ_p/dt qvel, dJ_r/dt qvel) of each body origin at the cached q, shapes (nb, 3)."""
-        self.data.qvel[:] = qvel
+        self._qvel[:] = qvel
         mujoco.mj_comVel(self.model, self.data)
+        self._at_rest = False
         for row, body in enumerate(self._bodies):
             mujoco.mj_jacDot(
                 self.model, self.data, self._jac_dot_p[row], self._jac_dot_r[row], self.data.xpos[body], body
