@@ -39,7 +39,9 @@ class _ModelBasedPD(PD):
     def act(self, obs: Observation) -> np.ndarray:
         """Returns the PD term plus the model term."""
         self._model_torque = self.model_torque(obs)
-        return self.feedback(obs) + self._model_torque
+        torque = self.feedback(obs)
+        torque += self._model_torque
+        return torque
 
     def signals(self) -> dict[str, Any]:
         """Returns the model-based torque term, N m."""

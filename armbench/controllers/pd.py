@@ -45,8 +45,10 @@ class PD:
         """PD keeps no state."""
 
     def feedback(self, obs: Observation) -> np.ndarray:
-        """Returns the PD term Kp e + Kd de."""
-        return self.kp * (obs["q_ref"] - obs["q"]) + self.kd * (obs["qd_ref"] - obs["qd"])
+        """Returns the PD term Kp e + Kd de (a new array, which a law may add its terms to in place)."""
+        torque = self.kp * (obs["q_ref"] - obs["q"])
+        torque += self.kd * (obs["qd_ref"] - obs["qd"])  # in place: the same sum, one temporary less
+        return torque
 
     def act(self, obs: Observation) -> np.ndarray:
         """Returns Kp e + Kd de."""
@@ -136,7 +138,9 @@ class PDGravity(PD):
     def act(self, obs: Observation) -> np.ndarray:
         """Returns Kp e + Kd de + g."""
         self._gravity = self.model.gravity(self.gravity_configuration(obs))
-        return self.feedback(obs) + self._gravity
+        torque = self.feedback(obs)
+        torque += self._gravity
+        return torque
 
     def signals(self) -> dict[str, Any]:
         """Returns the gravity compensation torque, N m."""
