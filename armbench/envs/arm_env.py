@@ -264,6 +264,7 @@ class ArmEnv(MujocoEnv):
         limits = self.robot.joint_speed_limits
         self.joint_speed_limit = None if limits is None else np.asarray(limits, dtype=float)
         self._speed_limits = None if limits is None else self.joint_speed_limit.tolist()
+        self._platform_pose = self.robot.platform_pose
         self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
         self._closures = LoopClosures(model) if model.neq else None
         self._bind_data()
@@ -438,7 +439,8 @@ class ArmEnv(MujocoEnv):
         qd = self._qvel[self.dof_index]
         if self._measures:
             self.scenario.measure(q, qd, self.np_random, self._noise_scale)
-        reference = self._reference_rows[min(self._step_index, self.n_steps)].copy()
+        index = self._step_index if self._step_index < self.n_steps else self.n_steps  # a test costs less than min()
+        reference = self._reference_rows[index].copy()
         return {"q": q, "qd": qd, "q_ref": reference[0], "qd_ref": reference[1], "qdd_ref": reference[2]}
 
     def _info(self, clipped: int, diverged: bool) -> dict[str, Any]:
@@ -458,8 +460,8 @@ class ArmEnv(MujocoEnv):
             info["speed_limit_exceeded_total"] = self._speed_violations_total
         if self._closures is not None:
             info["loop_closure_error"] = self._closures.gap(self.data)
-        if self.robot.platform_pose is not None:
-            info["platform_pose"] = self.robot.platform_pose(self._qpos)
+        if self._platform_pose is not None:
+            info["platform_pose"] = self._platform_pose(self._qpos)
         if self._actuator_gain is not None:
             info["actuator_force"] = self._actuator_gain * self.data.act
         return info
