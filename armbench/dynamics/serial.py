@@ -59,12 +59,13 @@ class RobotModel:
         self._cached_q: list[float] | None = None  # a list: comparing lists costs less than np.array_equal
         # Views of the MjData arrays written at every query (each attribute access builds a new numpy view).
         self._qpos, self._qvel = self.data.qpos, self.data.qvel
-        # The joints in MuJoCo's own order (the usual case): a slice assignment then costs less than a scatter.
-        self._in_model_order = np.array_equal(self._qpos_index, np.arange(self.model.nq))
+        # The joints in MuJoCo's own order (the usual case): slices and copies then cost less than scatters and gathers.
+        self._in_model_order = np.array_equal(self._qpos_index, np.arange(self.model.nq)) and np.array_equal(
+            self._dof_index, np.arange(self.model.nv)
+        )
         self._mass_matrix = np.zeros((self.model.nv, self.model.nv))
         self._mass_valid = self._gravity_valid = self._jacobians_valid = False
         self._gravity = np.zeros(self.model.nv)  # MuJoCo's full gravity vector at the cached q
-        self._zero_velocity = np.zeros(self.model.nv)
         self._rne_result = np.zeros(self.model.nv)
         # True while data.qvel is zero and the velocity stage (cvel, cdof_dot) was computed from it: at zero
         # velocity that stage is zero whatever q is, so gravity at a new q needs no mj_comVel.
@@ -163,7 +164,10 @@ class RobotModel:
     def _velocity_product(self, qvel: np.ndarray) -> np.ndarray:
         """Returns MuJoCo's bias c(q, qvel) + g(q) (RNE with zero acceleration) at the cached q."""
         data = self.data
-        self._qvel[self._dof_index] = qvel
+        if self._in_model_order:
+            self._qvel[:] = qvel
+        else:
+            self._qvel[self._dof_index] = qvel
         mujoco.mj_comVel(self.model, data)
         self._at_rest = False
         mujoco.mj_rne(self.model, data, 0, self._rne_result)
@@ -176,6 +180,12 @@ class RobotModel:
             q: joint positions, shape (n,), rad (m for prismatic joints).
         """
         self._at(q)
+        return self._joint_matrix()
+
+    def _joint_matrix(self) -> np.ndarray:
+        """Returns the controlled joints' block of M at the cached q, shape (n, n) (new)."""
+        if self._in_model_order:  # the block is all of M: a copy gives it at a fraction of np.ix_'s cost
+            return self._mass().copy()
         return self._mass()[self._joint_block]
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
@@ -211,7 +221,7 @@ class RobotModel:
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """Returns M(q) qdd + C(q, qd) qd + g(q) + f(qd), shape (n,): the torque for acceleration qdd at (q, qd)."""
         self._at(q)
-        return self._mass()[self._joint_block] @ qdd + self._velocity_product(qd) + self.friction(q, qd)
+        return self._joint_matrix() @ qdd + self._velocity_product(qd) + self.friction(q, qd)
 
     # -- linear parameterization (Slotine-Li) ---------------------------------------------------
 
