@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+import operator
 from collections import deque
 from collections.abc import Mapping
 from typing import Any
@@ -262,6 +263,8 @@ class ArmEnv(MujocoEnv):
         self._measures = self.scenario.changes_measurement
         self._torque_limit = np.abs(model.actuator_ctrlrange).max(axis=1)
         limits = self.robot.joint_speed_limits
+        if limits is not None and len(limits) != self.n_joints:
+            raise ValueError(f"{self.robot.name}: {len(limits)} joint speed limits for {self.n_joints} joints {names}")
         self.joint_speed_limit = None if limits is None else np.asarray(limits, dtype=float)
         self._speed_limits = None if limits is None else self.joint_speed_limit.tolist()
         self._platform_pose = self.robot.platform_pose
@@ -454,7 +457,8 @@ class ArmEnv(MujocoEnv):
         }
         if self.joint_speed_limit is not None:
             speeds = self._qvel[self.dof_index].tolist()  # a few joints: Python compares them at less cost
-            exceeded = sum(abs(speed) > limit for speed, limit in zip(speeds, self._speed_limits, strict=True))
+            # limit < |speed| (as abs(speed) > limit) by map: no generator frame per joint. The lengths match (checked).
+            exceeded = sum(map(operator.lt, self._speed_limits, map(abs, speeds)))
             self._speed_violations_total += exceeded
             info["speed_limit_exceeded"] = exceeded
             info["speed_limit_exceeded_total"] = self._speed_violations_total
