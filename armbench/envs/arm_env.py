@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+import operator
 from collections import deque
 from collections.abc import Mapping
 from typing import Any
@@ -262,8 +263,11 @@ class ArmEnv(MujocoEnv):
         self._measures = self.scenario.changes_measurement
         self._torque_limit = np.abs(model.actuator_ctrlrange).max(axis=1)
         limits = self.robot.joint_speed_limits
+        if limits is not None and len(limits) != self.n_joints:
+            raise ValueError(f"{self.robot.name}: {len(limits)} joint speed limits for {self.n_joints} joints {names}")
         self.joint_speed_limit = None if limits is None else np.asarray(limits, dtype=float)
         self._speed_limits = None if limits is None else self.joint_speed_limit.tolist()
+        self._platform_pose = self.robot.platform_pose
         self._site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.robot.end_effector_site)
         self._closures = LoopClosures(model) if model.neq else None
         self._bind_data()
@@ -438,7 +442,8 @@ class ArmEnv(MujocoEnv):
         qd = self._qvel[self.dof_index]
         if self._measures:
             self.scenario.measure(q, qd, self.np_random, self._noise_scale)
-        reference = self._reference_rows[min(self._step_index, self.n_steps)].copy()
+        index = self._step_index if self._step_index < self.n_steps else self.n_steps  # a test costs less than min()
+        reference = self._reference_rows[index].copy()
         return {"q": q, "qd": qd, "q_ref": reference[0], "qd_ref": reference[1], "qdd_ref": reference[2]}
 
     def _info(self, clipped: int, diverged: bool) -> dict[str, Any]:
@@ -452,14 +457,15 @@ class ArmEnv(MujocoEnv):
         }
         if self.joint_speed_limit is not None:
             speeds = self._qvel[self.dof_index].tolist()  # a few joints: Python compares them at less cost
-            exceeded = sum(abs(speed) > limit for speed, limit in zip(speeds, self._speed_limits, strict=True))
+            # limit < |speed| (as abs(speed) > limit) by map: no generator frame per joint. The lengths match (checked).
+            exceeded = sum(map(operator.lt, self._speed_limits, map(abs, speeds)))
             self._speed_violations_total += exceeded
             info["speed_limit_exceeded"] = exceeded
             info["speed_limit_exceeded_total"] = self._speed_violations_total
         if self._closures is not None:
             info["loop_closure_error"] = self._closures.gap(self.data)
-        if self.robot.platform_pose is not None:
-            info["platform_pose"] = self.robot.platform_pose(self._qpos)
+        if self._platform_pose is not None:
+            info["platform_pose"] = self._platform_pose(self._qpos)
         if self._actuator_gain is not None:
             info["actuator_force"] = self._actuator_gain * self.data.act
         return info
