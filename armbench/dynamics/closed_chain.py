@@ -145,6 +145,7 @@ class ClosedChainRobotModel:
             data = self._solver.data  # at the cached configuration since the last solve
             data.qvel[:] = self._map @ qd
             mujoco.mj_comVel(self.model, data)
+            self._tree.velocities_changed()  # the tree model's gravity must not take this stage as at rest
             self._jacobian_rate = self._solver.closures.jacobian_rate(data)
             self._rate_qd = key
         rate = np.zeros(self.model.nv)

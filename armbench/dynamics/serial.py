@@ -68,7 +68,8 @@ class RobotModel:
         self._gravity = np.zeros(self.model.nv)  # MuJoCo's full gravity vector at the cached q
         self._rne_result = np.zeros(self.model.nv)
         # True while data.qvel is zero and the velocity stage (cvel, cdof_dot) was computed from it: at zero
-        # velocity that stage is zero whatever q is, so gravity at a new q needs no mj_comVel.
+        # velocity that stage is zero whatever q is, so gravity at a new q needs no mj_comVel. Whoever else
+        # writes this data's velocities (the closed chain's solver shares it) calls ``velocities_changed``.
         self._at_rest = False
         # Bodies that move with the joints (weldid 0 = rigidly attached to the world).
         self._bodies = np.flatnonzero(self.model.body_weldid != 0)
@@ -127,6 +128,10 @@ class RobotModel:
         mujoco.mj_comPos(self.model, data)
         self._cached_q = key
         self._mass_valid = self._gravity_valid = self._jacobians_valid = False
+
+    def velocities_changed(self) -> None:
+        """Says that ``self.data.qvel`` and its velocity stage were changed by someone else (a shared MjData)."""
+        self._at_rest = False
 
     def assume_position_stage(self, qpos: np.ndarray | None) -> None:
         """Takes ``self.data`` as holding the position stage at qpos already (kinematics, com positions).
