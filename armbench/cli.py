@@ -64,6 +64,17 @@ def _number_type(valid: checks.Range = checks.FINITE, unit: str = "", integer: b
     return parse
 
 
+def _direction_type(text: str) -> float | tuple[float, ...]:
+    """Returns a capability direction: degrees (one number) or a vector (comma-separated finite numbers)."""
+    if "," not in text:
+        return _number_type(unit="deg")(text)
+    try:
+        vector = tuple(checks.number(float(part), "value") for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be degrees or a vector x,y,z of finite numbers, got {text!r}") from None
+    return vector
+
+
 def _seed_type(text: str) -> int:
     """Returns a seed (an integer in [0, 2^63)) from the command line."""
     return _number_type(checks.Range(0, checks.SEED_LIMIT, high_open=True), integer=True)(text)
@@ -395,7 +406,12 @@ def _command_capability(args: argparse.Namespace) -> int:
         return 0
     label = args.robot + (f"/{args.variant}" if args.variant else "")
     force = "unbounded" if result["force"] is None else f"{result['force']:.4f} N"
-    print(f"{label}: {force} along {args.direction:g} deg, mode {result['mode']}, "
+    direction = result["direction"]
+    if isinstance(direction, float):
+        along = f"{direction:g} deg"
+    else:
+        along = "(" + ", ".join(f"{v:.4g}" for v in direction) + ")"
+    print(f"{label}: {force} along {along}, mode {result['mode']}, "
           f"pose {result['pose']}, {result['seconds'] * 1e3:.1f} ms ({result['evaluations']} postures)")  # fmt: skip
     print("  torques: " + ", ".join(f"{k} {_format(v, '.4f')}" for k, v in result["joint_torques"].items()))
     print(f"  saturated: {', '.join(result['saturated']) or 'none'}")
@@ -553,16 +569,20 @@ def build_parser() -> argparse.ArgumentParser:
     capability = commands.add_parser(
         "capability", help="largest force along a direction (Weihmann 2011), checked in MuJoCo"
     )
-    capability.add_argument("robot", help="parallel_3rrr, roboturb_planar or planar_2r")
+    capability.add_argument("robot", help="parallel_3rrr, roboturb_planar, planar_2r or puma560")
     capability.add_argument("--variant", help="parallel_3rrr: b_actuated, 3rprr or 3rprr_b_actuated")
-    capability.add_argument("--direction", type=_number_type(unit="deg"), default=0.0, metavar="DEG",
-                            help="force direction, degrees from the task frame's x axis (default: 0)")  # fmt: skip
-    capability.add_argument("--mode", help="pin the working mode: a-h (3-RRR, or sign patterns like mmm), up/down")
+    capability.add_argument("--direction", type=_direction_type, metavar="DEG|X,Y,Z",
+                            help="force direction: degrees from the task frame's x axis (planar robots), or a "
+                                 "vector x,y,z (puma560, world frame, normalised) (default: along +x)")  # fmt: skip
+    capability.add_argument("--mode", help="pin the working mode: a-h (3-RRR, or sign patterns like mmm), up/down, "
+                                           "right-up-noflip etc. (puma560)")  # fmt: skip
     capability.add_argument("--free", nargs="+", action="extend", default=[], metavar="WHAT",
                             help="orientation, position, secondary_force, secondary_moment, or a length "
                                  "(rail, d1, d2, d3)")  # fmt: skip
     capability.add_argument("--box", metavar="X0:X1,Y0:Y1", help="position range with --free position, m")
-    capability.add_argument("--pose", metavar="X,Y,THETA", help="task pose (default: the robot's home pose), m, rad")
+    capability.add_argument("--pose", metavar="X,Y,THETA",
+                            help="task pose (default: the robot's home pose), m, rad; puma560: x,y,z and the "
+                                 "tool rotation matrix row by row (12 values)")  # fmt: skip
     capability.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
                             help="pin a rail or prismatic length, m (repeatable; default: searched)")  # fmt: skip
     capability.add_argument("--plot", metavar="FILE.png", help="also write the capability polygon (all directions)")

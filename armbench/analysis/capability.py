@@ -231,7 +231,7 @@ class CapabilityStudy:
         """Returns the search variables as ((kind, index), (low, high)) pairs."""
         robot = self.robot
         names = [coordinate.name for coordinate in robot.redundancy]
-        valid = [*POSE_FREEDOMS, *names] if robot.orientation_index is not None else ["position", *names]
+        valid = [*robot.pose_freedoms, *names]
         unknown = sorted(free - set(valid))
         if unknown:
             raise ValueError(f"cannot free {unknown[0]!r} on {robot.label}; valid: {', '.join(valid)}")

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from armbench.analysis.capability import POSE_FREEDOMS, CapabilityStudy, planar_direction
+from armbench.analysis.capability import CapabilityStudy, planar_direction
 from armbench.analysis.capability_robots import CapabilityRobot, get_capability_robot
 from armbench.analysis.polygon import capability_polygon, plot_polygon
 from armbench.analysis.verification import verify
@@ -25,7 +25,7 @@ SECONDARY_FREEDOMS = ("secondary_force", "secondary_moment")
 
 def valid_freedoms(robot: CapabilityRobot) -> list[str]:
     """Returns what ``--free`` accepts on a robot."""
-    pose = list(POSE_FREEDOMS) if robot.orientation_index is not None else ["position"]
+    pose = list(robot.pose_freedoms)
     secondary = list(SECONDARY_FREEDOMS) if robot.frame.moment_axes else ["secondary_force"]
     return [*pose, *secondary, *(coordinate.name for coordinate in robot.redundancy)]
 
@@ -46,10 +46,37 @@ def parse_box(text: str) -> tuple[tuple[float, float], tuple[float, float]]:
     return ranges
 
 
+def force_direction(robot: CapabilityRobot, direction: float | Sequence[float] | None) -> np.ndarray:
+    """Returns the unit force direction: degrees from x on a planar robot, a vector (x, y, z) on a spatial one.
+
+    Args:
+        robot: the robot.
+        direction: an angle in degrees (planar) or a 3-vector (spatial, normalised here); None: along +x.
+
+    Raises:
+        ValueError: for the wrong kind of direction, or a zero or non-finite vector, naming the value.
+    """
+    if direction is None:
+        direction = (1.0, 0.0, 0.0) if robot.spatial else 0.0
+    if not robot.spatial:
+        if not np.isscalar(direction) or not math.isfinite(float(direction)):
+            given = direction if np.isscalar(direction) else ",".join(f"{v:g}" for v in direction)
+            raise ValueError(f"--direction on {robot.label} is a finite angle in degrees, got {given}")
+        return planar_direction(float(direction))
+    vector = np.atleast_1d(np.asarray(direction, dtype=float))
+    norm = float(np.linalg.norm(vector)) if vector.shape == (3,) else math.nan
+    if not np.all(np.isfinite(vector)) or not norm > 0.0:
+        text = ",".join(f"{v:g}" for v in vector)
+        raise ValueError(
+            f"--direction on {robot.label} must be a non-zero finite vector x,y,z (e.g. 0,0,-1), got {text}"
+        )
+    return vector / norm
+
+
 def answer(
     robot: str,
     variant: str | None = None,
-    direction: float = 0.0,
+    direction: float | Sequence[float] | None = None,
     mode: str | None = None,
     free: Sequence[str] = (),
     box: str | None = None,
@@ -62,7 +89,8 @@ def answer(
     Args:
         robot: robot name.
         variant: its variant (None for the base model).
-        direction: force direction, degrees from the task frame's x axis.
+        direction: force direction: degrees from the task frame's x axis (planar robots), or a vector
+            x, y, z in the world frame (spatial robots, normalised); None: along +x.
         mode: pin the working mode (None: every mode is searched).
         free: released pose variables and secondary actions (``valid_freedoms``).
         box: the position box "x0:x1,y0:y1" of a free position, m.
@@ -71,9 +99,13 @@ def answer(
         plot: write the capability polygon (every direction, 2 degree steps, same options) here.
 
     Raises:
-        ValueError: for an unknown robot, variant, mode, freedom or coordinate, or a malformed box.
+        ValueError: for an unknown robot, variant, mode, freedom or coordinate, a malformed box or
+            direction, or a polygon asked of a spatial robot.
     """
     capability_robot = get_capability_robot(robot, variant)
+    unit = force_direction(capability_robot, direction)
+    if plot and capability_robot.spatial:
+        raise ValueError(f"--plot draws a planar capability polygon; {capability_robot.label} is spatial")
     valid = valid_freedoms(capability_robot)
     unknown = [what for what in free if what not in valid]
     if unknown:
@@ -94,14 +126,15 @@ def answer(
     }
     study = CapabilityStudy(capability_robot)
     start = time.perf_counter()
-    best = study.search(planar_direction(direction), **options)
+    best = study.search(unit, **options)
     seconds = time.perf_counter() - start
     check = verify(study, best) if math.isfinite(best.force) else None
     result = {
         "robot": robot,
         "variant": variant,
         "force": best.force,
-        "direction": direction,
+        # Degrees as given on a planar robot, the unit vector on a spatial one.
+        "direction": unit.tolist() if capability_robot.spatial else float(direction or 0.0),
         "mode": best.mode,
         "joint_torques": best.actuator_forces,
         "saturated": list(best.saturated),

@@ -1,4 +1,4 @@
-"""What the capability study needs to know about each planar robot: its task pose, modes and redundancy.
+"""What the capability study needs to know about each robot: its task pose, modes and redundancy.
 
 A ``CapabilityRobot`` ties a robot's MJCF to its kinematics module: the task frame of the wrench,
 the task pose coordinates (the thesis's plane: x, y in m, an angle in rad), the working modes, the
@@ -11,6 +11,9 @@ force along +x, which identifies each pair's sign patterns of (theta_B1, theta_B
 (``armbench/assets/parallel_3rrr/README.md``). Within a pair the letter is this module's convention
 (the first sign pattern of the pair gets the first letter); (d) = all theta_B < 0 is the thesis's
 own statement (L2647). The sign patterns ("mmm") are accepted as names too.
+
+The PUMA 560 is the spatial case: six wrench components at its tool site (the wrist centre), no
+redundancy, and the eight branches of its closed-form inverse kinematics as the working modes.
 """
 
 from __future__ import annotations
@@ -19,10 +22,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 from armbench.analysis.posture_statics import TaskFrame
-from armbench.envs.kinematics import parallel_3rrr, planar_2r, roboturb_planar
+from armbench.envs.kinematics import parallel_3rrr, planar_2r, puma560, roboturb_planar
 from armbench.envs.robot_spec import ASSETS_DIR
 
 THESIS_MODE_LETTERS = {
@@ -50,13 +54,13 @@ class Redundancy:
 
 @dataclass(frozen=True)
 class CapabilityRobot:
-    """A planar robot as the capability study sees it.
+    """A robot as the capability study sees it.
 
     Attributes:
         name: robot name (``armbench list``).
         variant: the model variant, or None for the base model.
         model_path: the robot MJCF.
-        frame: the task frame of the wrench (the thesis's plane).
+        frame: the task frame of the wrench (the thesis's plane, or six components for a spatial robot).
         pose_coordinates: names of the task pose coordinates, e.g. ("x", "y", "phi").
         home_pose: the pose studied when none is given, shape (len(pose_coordinates),).
         orientation_index: index of the angle in the pose, or None when the pose has none.
@@ -82,6 +86,18 @@ class CapabilityRobot:
     posture: Callable[[np.ndarray, str, np.ndarray], np.ndarray]
     mode_aliases: dict[str, str]
     self_motion: tuple[str, ...] | None = None
+
+    @property
+    def spatial(self) -> bool:
+        """Returns whether the force is a 3-vector (a spatial robot) rather than a planar 2-vector."""
+        return self.frame.n_forces == 3
+
+    @property
+    def pose_freedoms(self) -> tuple[str, ...]:
+        """Returns the pose variables the search can free: none on a spatial robot (not searched yet)."""
+        if self.spatial:
+            return ()
+        return ("orientation", "position") if self.orientation_index is not None else ("position",)
 
     @property
     def held_joints(self) -> tuple[str, ...]:
@@ -188,10 +204,44 @@ def _planar_2r(variant: str | None) -> CapabilityRobot:
     )
 
 
+PUMA_MODES = tuple(
+    f"{arm}-{elbow}-{wrist}" for arm in puma560.ARMS for elbow in puma560.ELBOWS for wrist in puma560.WRISTS
+)
+"""The PUMA 560's working modes: the (arm, elbow, wrist) branches of ``puma560.inverse_kinematics``."""
+PUMA_POSE = ("x", "y", "z", "r11", "r12", "r13", "r21", "r22", "r23", "r31", "r32", "r33")
+"""The PUMA 560's pose coordinates: the tool-site position (m) and its rotation matrix, row by row
+(columns: the frame-6 axes in the world frame), as ``puma560.inverse_kinematics`` takes them."""
+
+
+def _puma_posture(pose: np.ndarray, mode: str, lengths: np.ndarray) -> np.ndarray:
+    arm, elbow, wrist = mode.split("-")
+    return puma560.inverse_kinematics(pose[:3], pose[3:].reshape(3, 3), arm=arm, elbow=elbow, wrist=wrist)
+
+
+def _puma560(variant: str | None) -> CapabilityRobot:
+    path = ASSETS_DIR / "puma560" / "puma560.xml"
+    home_q = mujoco.MjModel.from_xml_path(str(path)).key("home").qpos
+    position, rotation = puma560.forward_kinematics(home_q)
+    return CapabilityRobot(
+        name="puma560",
+        variant=variant,
+        model_path=path,
+        frame=TaskFrame.spatial(),
+        pose_coordinates=PUMA_POSE,
+        home_pose=np.r_[position, rotation.ravel()],
+        orientation_index=None,
+        modes=PUMA_MODES,
+        redundancy=(),
+        posture=_puma_posture,
+        mode_aliases={},
+    )
+
+
 _FACTORIES: dict[str, tuple[Callable[[str | None], CapabilityRobot], tuple[str | None, ...]]] = {
     "parallel_3rrr": (_parallel_3rrr, (None, "b_actuated", "3rprr", "3rprr_b_actuated")),
     "roboturb_planar": (_roboturb_planar, (None,)),
     "planar_2r": (_planar_2r, (None,)),
+    "puma560": (_puma560, (None,)),
 }
 CAPABILITY_ROBOTS = tuple(_FACTORIES)
 """The robots the capability command knows, by name."""

@@ -53,7 +53,7 @@ def test_plot_writes_the_polygon(capsys, tmp_path):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["puma560"], "unknown robot 'puma560' for capability; valid robots: parallel_3rrr, roboturb_planar"),
+        (["sasaki_5dof"], "unknown robot 'sasaki_5dof' for capability; valid robots: parallel_3rrr, roboturb_planar"),
         (["parallel_3rrr", "--variant", "4rrr"], "unknown variant '4rrr' of parallel_3rrr; valid variants: b_actuated"),
         (["parallel_3rrr", "--mode", "z"], "unknown mode 'z' for parallel_3rrr; valid modes: a, b, c"),
         (
