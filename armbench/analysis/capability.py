@@ -184,8 +184,9 @@ class CapabilityStudy:
             result = maximise(objective, bounds, method)
             evaluations += result.evaluations
             by_mode[mode] = result.value
-            # Ties (mirror-image modes) go to the first mode searched, not to round-off.
-            if best is None or result.value > best[1] + _TIE * abs(best[1]):
+            # Ties (mirror-image modes) go to the first mode searched, not to round-off; an unreachable mode
+            # (-inf) loses to any other (-inf + tie * inf would be NaN, which compares False).
+            if best is None or best[1] == -math.inf or result.value > best[1] + _TIE * abs(best[1]):
                 best = (mode, result.value, result.x)
         if best is None or best[1] == -math.inf:
             raise UnreachablePoseError(f"{robot.label} cannot reach pose {pose.tolist()} in modes {modes}")

@@ -26,7 +26,7 @@ import mujoco
 import numpy as np
 
 from armbench.analysis.posture_statics import TaskFrame
-from armbench.envs.kinematics import parallel_3rrr, planar_2r, puma560, roboturb_planar
+from armbench.envs.kinematics import UnreachablePoseError, parallel_3rrr, planar_2r, puma560, roboturb_planar
 from armbench.envs.robot_spec import ASSETS_DIR
 
 THESIS_MODE_LETTERS = {
@@ -213,14 +213,33 @@ PUMA_POSE = ("x", "y", "z", "r11", "r12", "r13", "r21", "r22", "r23", "r31", "r3
 (columns: the frame-6 axes in the world frame), as ``puma560.inverse_kinematics`` takes them."""
 
 
-def _puma_posture(pose: np.ndarray, mode: str, lengths: np.ndarray) -> np.ndarray:
+def _in_joint_ranges(q: np.ndarray, low: np.ndarray, high: np.ndarray, what: str) -> np.ndarray:
+    """Returns q with each angle moved by whole turns into its joint range, shape (n,).
+
+    Raises:
+        UnreachablePoseError: when a joint's angle has no turn inside its range (the branch exists only
+            beyond the robot's joint limits, so it is not a working mode of the real robot).
+    """
+    turns = np.ceil((low - q) / (2 * np.pi))  # the fewest whole turns that lift q to the low limit or above
+    shifted = q + 2 * np.pi * turns
+    outside = shifted > high + 1e-12
+    if outside.any():
+        raise UnreachablePoseError(f"{what} needs joint(s) {np.flatnonzero(outside).tolist()} outside their ranges "
+                                   f"(angles {np.round(q[outside], 4).tolist()} rad)")  # fmt: skip
+    return shifted
+
+
+def _puma_posture(pose: np.ndarray, mode: str, lengths: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
     arm, elbow, wrist = mode.split("-")
-    return puma560.inverse_kinematics(pose[:3], pose[3:].reshape(3, 3), arm=arm, elbow=elbow, wrist=wrist)
+    q = puma560.inverse_kinematics(pose[:3], pose[3:].reshape(3, 3), arm=arm, elbow=elbow, wrist=wrist)
+    return _in_joint_ranges(q, low, high, f"puma560 mode {mode!r}")
 
 
 def _puma560(variant: str | None) -> CapabilityRobot:
     path = ASSETS_DIR / "puma560" / "puma560.xml"
-    home_q = mujoco.MjModel.from_xml_path(str(path)).key("home").qpos
+    model = mujoco.MjModel.from_xml_path(str(path))
+    home_q = model.key("home").qpos
+    low, high = model.jnt_range[:, 0].copy(), model.jnt_range[:, 1].copy()  # every joint is limited (MJCF)
     position, rotation = puma560.forward_kinematics(home_q)
     return CapabilityRobot(
         name="puma560",
@@ -232,7 +251,7 @@ def _puma560(variant: str | None) -> CapabilityRobot:
         orientation_index=None,
         modes=PUMA_MODES,
         redundancy=(),
-        posture=_puma_posture,
+        posture=lambda pose, mode, lengths: _puma_posture(pose, mode, lengths, low, high),
         mode_aliases={},
     )
 

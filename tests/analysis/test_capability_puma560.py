@@ -76,16 +76,31 @@ def test_lp_equals_the_jacobian_transpose_closed_form_and_mujoco(study, posture,
     assert check.wrench[3:] == pytest.approx(np.zeros(3), abs=1e-3 * reference)
 
 
-def test_home_pose_is_the_tool_pose_at_the_home_key_and_the_search_takes_the_best_branch(study):
-    """Home = the site's pose at the MJCF's home key; the search's answer is the best of the eight branches."""
+def within_joint_ranges(q: np.ndarray) -> bool:
+    """Returns True when every angle of q, give or take whole turns, lies in its MJCF joint range."""
+    low, high = MODEL.jnt_range[:, 0], MODEL.jnt_range[:, 1]
+    return all(any(lo <= angle + 2 * np.pi * k <= hi for k in range(-2, 3))
+               for angle, lo, hi in zip(q, low, high, strict=True))  # fmt: skip
+
+
+def test_home_pose_is_the_tool_pose_at_the_home_key_and_the_search_takes_the_best_reachable_branch(study):
+    """Home = the site's pose at the home key; the answer is the best branch within the joints' ranges.
+
+    At home the best branch overall needs the shoulder beyond its range: it is not the answer.
+    """
     assert ROBOT.home_pose == pytest.approx(site_pose(POSTURES["home"]), abs=1e-12)
     direction = np.array([1.0, 0.0, 0.0])
     best = study.search(direction)
     branches = puma560.inverse_kinematics_all(ROBOT.home_pose[:3], ROBOT.home_pose[3:].reshape(3, 3))
     references = {"-".join(branch): closed_form(q, direction) for branch, q in branches.items()}
+    reachable = {mode: force for mode, force in references.items()
+                 if within_joint_ranges(branches[tuple(mode.split("-"))])}  # fmt: skip
     assert set(best.by_mode) == set(PUMA_MODES) == set(references)
-    assert best.force == pytest.approx(max(references.values()), rel=1e-9)
+    assert 0 < len(reachable) < len(references)  # some branches of home are beyond the joint limits
+    assert max(references.values()) > max(reachable.values())  # and one of them would be the best
+    assert best.force == pytest.approx(max(reachable.values()), rel=1e-9)
     assert references[best.mode] == pytest.approx(best.force, rel=1e-9)
+    assert all(best.by_mode[mode] == -np.inf for mode in set(references) - set(reachable))
 
 
 def test_a_free_moment_uses_the_wrist_and_is_verified(study):
