@@ -1,7 +1,6 @@
 """Tests of armbench.record.read_log on cut, corrupt and foreign files."""
 
 import os
-import struct
 import subprocess
 import sys
 import textwrap
@@ -14,18 +13,10 @@ from armbench.record import LogReadError, TruncatedLogWarning, read_log
 from armbench.record.scan import scan_mcap
 
 from .conftest import record
+from .hostile import records
 
 REPO = Path(__file__).resolve().parents[2]
 CHUNK = 16 * 1024  # small chunks, so that a short run has many
-
-
-def _records(raw: bytes):
-    """Yields (offset, opcode, length) of the top-level records of an MCAP file."""
-    pos = 8
-    while pos + 9 <= len(raw):
-        opcode, length = struct.unpack_from("<BQ", raw, pos)
-        yield pos, opcode, length
-        pos += 9 + length
 
 
 @pytest.fixture
@@ -41,7 +32,7 @@ def test_a_file_cut_mid_chunk_gives_its_prefix_and_a_warning(tmp_path, full_log,
     """A file cut mid chunk gives its prefix and a warning."""
     path, full = full_log
     raw = path.read_bytes()
-    chunks = [(pos, length) for pos, opcode, length in _records(raw) if opcode == 0x06]
+    chunks = [(pos, length) for pos, opcode, length in records(raw) if opcode == 0x06]
     start, length = chunks[int(fraction * len(chunks))]
     cut = tmp_path / "cut.mcap"
     cut.write_bytes(raw[:start + 9 + length // 2])  # half-way through that chunk
@@ -99,7 +90,7 @@ def test_a_corrupt_chunk_raises_log_read_error_not_a_truncation(tmp_path, full_l
     """A corrupt chunk raises log read error not a truncation."""
     path, _ = full_log
     raw = bytearray(path.read_bytes())
-    pos, _, length = [r for r in _records(bytes(raw)) if r[1] == 0x06][3]
+    pos, _, length = [r for r in records(bytes(raw)) if r[1] == 0x06][3]
     raw[pos + 9 + length // 2] ^= 0xFF
     bad = tmp_path / "bad.mcap"
     bad.write_bytes(bytes(raw))
